@@ -1,0 +1,80 @@
+//! The finite element model: meshes (built-in bar generators, Gmsh import), 3D solid
+//! elements (Hex8, Hex20, Tet4, Tet10) for linear elasticity and heat conduction, and the
+//! assembly of the body-frame matrices:
+//!
+//! * `mass` — the scalar consistent mass pattern `m_ab = ∫ ρ N_a N_b dV` (N×N); the
+//!   structural mass matrix is `M = m ⊗ I₃`,
+//! * `stiffness` K (3N×3N), `thermal_stress` K_uT (3N×N, virtual work of the thermal stress
+//!   `D α (1,1,1,0,0,0) ϑ`, so that equilibrium reads `K u − K_uT ϑ = f`),
+//! * `capacity` C (N×N) and `conductivity` K_T (N×N),
+//! * surface terms: convection H and its load, heat-flux load.
+//!
+//! Degree-of-freedom numbering: node `a` has displacement dofs `3a, 3a+1, 3a+2` and
+//! temperature dof `a`. Nodal temperatures are rises `ϑ = T − T_ref`.
+
+pub use crate::scene::ElementKind;
+
+/// Sparse matrix type used throughout the FE and reduction stages.
+pub type Sparse = faer::sparse::SparseColMat<usize, f64>;
+
+/// A solid element: its type and its node indices in Gmsh order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Element {
+    pub kind: ElementKind,
+    pub nodes: Vec<usize>,
+}
+
+/// Boundary face types (the faces of the solid elements).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FaceKind {
+    Tri3,
+    Tri6,
+    Quad4,
+    Quad8,
+}
+
+/// A boundary face: its type and node indices in Gmsh order (outward normal by the
+/// right-hand rule).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    pub kind: FaceKind,
+    pub nodes: Vec<usize>,
+}
+
+/// A mesh with named face sets and node sets.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Node coordinates, body frame, m.
+    pub nodes: Vec<[f64; 3]>,
+    pub elements: Vec<Element>,
+    /// Named sets of boundary faces.
+    pub face_sets: std::collections::BTreeMap<String, Vec<Face>>,
+    /// Named sets of nodes.
+    pub node_sets: std::collections::BTreeMap<String, Vec<usize>>,
+}
+
+/// The assembled FE model of one body.
+#[derive(Clone, Debug)]
+pub struct FeModel {
+    /// Scalar consistent mass pattern m_ab = ∫ρ N_a N_b dV (N×N), kg.
+    pub mass: Sparse,
+    /// Stiffness K (3N×3N), N/m.
+    pub stiffness: Sparse,
+    /// Thermal stress coupling K_uT (3N×N), N/K.
+    pub thermal_stress: Sparse,
+    /// Heat capacity C (N×N), J/K.
+    pub capacity: Sparse,
+    /// Conductivity K_T (N×N), W/K.
+    pub conductivity: Sparse,
+}
+
+/// Why a mesh or an FE model could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum FeError {
+    #[error("{0}")]
+    Mesh(String),
+    #[error("element {element}: {message}")]
+    Element { element: usize, message: String },
+    #[error("cannot read mesh file {path}: {message}")]
+    File { path: String, message: String },
+}

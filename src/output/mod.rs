@@ -1,0 +1,2 @@
+//! Output writers: CSV time histories, VTK (VTU + PVD) series, PNG/SVG plots, temperature
+//! contours.

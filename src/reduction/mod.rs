@@ -1,0 +1,132 @@
+//! The thermomechanical Craig-Bampton reduction (seed eqs. 1–2, DESIGN section 5) and the
+//! reduced body it produces.
+//!
+//! * [`eigen`] — the project's shift-invert block Lanczos eigensolver on a sparse Cholesky,
+//! * [`invariants`] — the inertia invariants the FFRF body needs,
+//! * [`file`] — the versioned, checked reduced-body file,
+//! * `craig_bampton` — the basis, the reduced matrices and [`reduce`].
+//!
+//! The online stages (body, mechanism, FMI) read only [`ReducedBody`].
+
+pub mod eigen;
+pub mod file;
+pub mod invariants;
+
+use crate::scene::{Effects, Material};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+pub use invariants::Invariants;
+
+/// A reduced thermomechanical body: everything the online stage needs, nothing per FE node
+/// except the optional field rows used for pictures and summaries.
+///
+/// Coordinates. `p_f` (length `n_f`) = [fixed-interface modal coordinates (`n_f_modes`),
+/// structural interface coordinates]; `p_T` (length `n_t`) = [thermal modal coordinates
+/// (`n_t_modes`), free patch coordinates, prescribed patch coordinates (the last
+/// `n_t_inputs`, which are inputs, not states)]. The body-frame displacement of node `a` is
+/// `Φ_a p` with `p = (p_f, p_T)` and `Φ = [B_ff B_fT]` (seed eq. 1); its temperature rise is
+/// `B_TT,a p_T`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReducedBody {
+    pub name: String,
+    /// The effects this body was reduced for.
+    pub effects: Effects,
+    pub material: Material,
+    /// Number of structural coordinates p_f.
+    pub n_f: usize,
+    /// How many of them are fixed-interface modal coordinates (the rest are interface ones).
+    pub n_f_modes: usize,
+    /// Number of thermal coordinates p_T (modal, free patch, prescribed patch).
+    pub n_t: usize,
+    /// How many of them are thermal modal coordinates.
+    pub n_t_modes: usize,
+    /// How many trailing thermal coordinates are prescribed patch temperatures (inputs).
+    pub n_t_inputs: usize,
+    /// Structural fixed-interface eigenfrequencies, Hz.
+    pub frequencies_hz: Vec<f64>,
+    /// Thermal fixed-interface time constants C/λ, s.
+    pub time_constants_s: Vec<f64>,
+    /// Inertia invariants over Φ = [B_ff B_fT] (n_p = n_f + n_t columns).
+    pub invariants: Invariants,
+    /// K̄_ff = B_ffᵀ K B_ff (n_f×n_f).
+    pub k_ff: DMatrix<f64>,
+    /// D̄_ff, modal damping (n_f×n_f); zero when structural damping is off.
+    pub d_ff: DMatrix<f64>,
+    /// K̄_fT = B_ffᵀ (K B_fT − K_uT B_TT) (n_f×n_t).
+    pub k_ft: DMatrix<f64>,
+    /// C̄_TT = B_TTᵀ C B_TT (n_t×n_t).
+    pub c_tt: DMatrix<f64>,
+    /// K̄_TT = B_TTᵀ (K_T + H) B_TT (n_t×n_t), conduction plus convection.
+    pub k_tt: DMatrix<f64>,
+    /// Structural interfaces (joint attachment points), in scene order.
+    pub interfaces: Vec<InterfaceRows>,
+    /// Thermal patches, in scene order.
+    pub patches: Vec<PatchRows>,
+    /// Mid-span probe: the body-frame point on the axis half-way between the first two
+    /// interfaces (nearest node), for deflection outputs.
+    pub probe: PointRows,
+    /// Nodal rows for pictures and temperature summaries.
+    pub field: FieldRows,
+}
+
+/// The rows of the basis at a structural interface master node.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InterfaceRows {
+    pub name: String,
+    /// Undeformed master position x̄ (body frame), m.
+    pub position: [f64; 3],
+    /// Translation rows (3 × n_p): master displacement = `translation · p`.
+    pub translation: DMatrix<f64>,
+    /// Rotation rows (3 × n_p): small master rotation vector = `rotation · p`.
+    pub rotation: DMatrix<f64>,
+}
+
+/// Displacement rows of one body point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PointRows {
+    pub position: [f64; 3],
+    /// 3 × n_p.
+    pub translation: DMatrix<f64>,
+}
+
+/// What a thermal patch does in the reduced model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum PatchKind {
+    /// Prescribed temperature: its coordinate(s) are inputs.
+    Temperature,
+    /// Heat flux: `load` maps a flux (W/m²) to reduced heat loads.
+    HeatFlux,
+    /// Convection: `load` maps an ambient temperature rise (K) to reduced heat loads; its
+    /// film term is inside `k_tt`.
+    Convection,
+}
+
+/// A thermal patch in the reduced model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PatchRows {
+    pub name: String,
+    pub kind: PatchKind,
+    /// Indices into p_T of this patch's interface coordinates (empty when the patch is not
+    /// an interface: convection, or a flux patch without constraint modes).
+    pub coordinates: Vec<usize>,
+    /// Reduced load per unit patch value (n_t): flux W/m² or ambient rise K.
+    pub load: DVector<f64>,
+    /// Patch area, m².
+    pub area: f64,
+}
+
+/// Nodal rows of the basis, for pictures (VTK) and temperature summaries.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FieldRows {
+    /// Undeformed node positions (body frame), m.
+    pub nodes: Vec<[f64; 3]>,
+    /// Element connectivity (VTK cell type code per element, node indices in VTK order).
+    pub cells: Vec<(u8, Vec<usize>)>,
+    /// Φ rows (3N × n_p): node a's displacement is rows 3a..3a+3 times p.
+    pub displacement: DMatrix<f64>,
+    /// B_TT rows (N × n_t): node temperature rises.
+    pub temperature: DMatrix<f64>,
+    /// Capacity-weighted mean temperature rise = `mean_temperature · p_T`.
+    pub mean_temperature: DVector<f64>,
+}

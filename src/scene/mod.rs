@@ -1,0 +1,410 @@
+//! The scene: what a user declares in `scene.toml` — the flexible body (mesh source,
+//! material, structural interfaces, thermal patches), the mechanism, the loads, the
+//! effects, and the reduction, solver and output settings.
+//!
+//! The TOML file is a serialisation of these public types, so a Rust user can build the
+//! same scene in code. SI units throughout (m, kg, s, K, W, Pa). Temperatures in scene
+//! files are absolute (K); internally the FE and reduced models use the temperature rise
+//! `ϑ = T − T_ref`.
+
+use serde::{Deserialize, Serialize};
+
+mod effects;
+mod load;
+
+pub use effects::{Effect, Effects};
+pub use load::{SceneError, default_scene, from_toml_str, load};
+
+/// A complete scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name, used for output folders and the FMU's model identifier.
+    pub name: String,
+    /// The flexible body (the heated connecting rod in the default scene).
+    pub body: BodySpec,
+    /// The mechanism the body runs in; `None` for a free body (FMU-only scenes).
+    #[serde(default)]
+    pub mechanism: Option<MechanismSpec>,
+    /// Gravity and other global loads.
+    #[serde(default)]
+    pub loads: Loads,
+    /// Effects forced on or off; unset effects are inferred from the scene.
+    #[serde(default)]
+    pub effects: EffectSwitches,
+    /// Reduction settings (numbers of modes, which mode families).
+    #[serde(default)]
+    pub reduction: ReductionSettings,
+    /// Time integration settings.
+    #[serde(default)]
+    pub solver: SolverSettings,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSettings,
+}
+
+/// The flexible body: mesh, material, interfaces and thermal patches.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    pub mesh: MeshSource,
+    pub material: Material,
+    /// Structural interfaces (joint attachment points), in order. The body frame is built
+    /// from the first two (see [`FrameSpec`]).
+    pub interfaces: Vec<InterfaceSpec>,
+    /// Thermal patches: faces whose temperature is prescribed, or that receive a heat flux,
+    /// or that exchange heat by convection.
+    #[serde(default)]
+    pub patches: Vec<PatchSpec>,
+    /// How the body frame is attached.
+    #[serde(default)]
+    pub frame: FrameSpec,
+    /// When true the body is rigid (no structural coordinates), whatever the effects say.
+    #[serde(default)]
+    pub rigid: bool,
+}
+
+/// Where the mesh comes from. Generated bars lie along the body x axis from x = 0 to
+/// x = length, centred on the axis; they provide the face sets `end0` (x = 0), `end1`
+/// (x = length) and `lateral` (the side surface).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeshSource {
+    /// A rectangular bar of structured hexahedra (or tetrahedra split from them).
+    BoxBar {
+        length: f64,
+        width: f64,
+        height: f64,
+        /// Element counts along x, y, z.
+        divisions: [usize; 3],
+        #[serde(default)]
+        element: ElementKind,
+    },
+    /// A round bar: structured O-grid of hexahedra in the cross-section, extruded along x.
+    RoundBar {
+        length: f64,
+        radius: f64,
+        /// Element layers along the axis.
+        axial_divisions: usize,
+        /// Cross-section refinement (the O-grid has 12·n² quadrilaterals for n = this).
+        #[serde(default = "default_section_divisions")]
+        section_divisions: usize,
+        #[serde(default)]
+        element: ElementKind,
+    },
+    /// A Gmsh 4.1 `.msh` file (ASCII or binary); physical groups name face and node sets.
+    /// A relative path is relative to the scene file.
+    Gmsh { path: String },
+}
+
+fn default_section_divisions() -> usize {
+    1
+}
+
+/// Solid element types.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ElementKind {
+    Hex8,
+    #[default]
+    Hex20,
+    Tet4,
+    Tet10,
+}
+
+/// Linear isotropic thermoelastic material.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Young's modulus E, Pa.
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Density ρ, kg/m³.
+    pub density: f64,
+    /// Thermal conductivity k, W/(m K).
+    pub conductivity: f64,
+    /// Specific heat capacity c, J/(kg K).
+    pub specific_heat: f64,
+    /// Linear thermal expansion coefficient α, 1/K.
+    pub expansion: f64,
+    /// Reference (stress-free) temperature T_ref, K.
+    pub reference_temperature: f64,
+}
+
+impl Material {
+    /// Structural steel as in the default scene (DESIGN section 7).
+    pub fn steel() -> Self {
+        Material {
+            youngs_modulus: 200e9,
+            poisson_ratio: 0.3,
+            density: 7870.0,
+            conductivity: 45.0,
+            specific_heat: 460.0,
+            expansion: 1.2e-5,
+            reference_temperature: 293.15,
+        }
+    }
+}
+
+/// A set of boundary faces: a named face set of the mesh, optionally restricted to the
+/// faces whose centroid lies inside an axis-aligned box (body frame, m).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaceSelection {
+    /// Name of a face set (`end0`, `end1`, `lateral` for generated bars; a physical group
+    /// for Gmsh meshes).
+    pub set: String,
+    /// Keep only faces whose centroid has `min <= x <= max` component-wise.
+    #[serde(default)]
+    pub within: Option<BoxRegion>,
+}
+
+/// Axis-aligned box, body frame, m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxRegion {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+}
+
+/// A structural interface: a face set rigidly (RBE2-like) coupled to a 6-dof master node.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceSpec {
+    pub name: String,
+    pub faces: FaceSelection,
+    /// Master node position (body frame, m); default: the centroid of the face set's nodes.
+    #[serde(default)]
+    pub master: Option<[f64; 3]>,
+}
+
+/// A thermal patch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PatchSpec {
+    pub name: String,
+    pub faces: FaceSelection,
+    pub load: PatchLoad,
+    /// When true every patch node gets its own thermal interface coordinate instead of one
+    /// uniform patch temperature.
+    #[serde(default)]
+    pub nodal: bool,
+}
+
+/// What a thermal patch does.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PatchLoad {
+    /// Prescribed surface temperature (absolute, K): an input of the reduced model.
+    Temperature { temperature: Signal },
+    /// Heat flux into the body, W/m².
+    HeatFlux { flux: Signal },
+    /// Convection to an ambient temperature (absolute, K) with film coefficient h, W/(m² K).
+    Convection { film_coefficient: f64, ambient: Signal },
+}
+
+/// A scalar time history: a constant, or a piecewise-linear table (held constant outside
+/// its time range).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Signal {
+    Constant(f64),
+    Table { time: Vec<f64>, value: Vec<f64> },
+}
+
+impl Signal {
+    /// Value at time `t`.
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(v) => *v,
+            Signal::Table { time, value } => {
+                if time.is_empty() {
+                    return f64::NAN;
+                }
+                if t <= time[0] {
+                    return value[0];
+                }
+                for k in 1..time.len() {
+                    if t <= time[k] {
+                        let s = (t - time[k - 1]) / (time[k] - time[k - 1]);
+                        return value[k - 1] + s * (value[k] - value[k - 1]);
+                    }
+                }
+                *value.last().unwrap()
+            }
+        }
+    }
+}
+
+/// How the body frame is attached to the body.
+///
+/// `Chord` (default): the frame origin follows the first interface's master translation,
+/// its x axis points at the second interface's master (the chord), and its roll follows the
+/// first interface's rotation about x — the reference conditions of a simply supported beam.
+/// `FirstInterface`: all six coordinates of the first interface's master are the reference
+/// conditions (a cantilever frame).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameSpec {
+    #[default]
+    Chord,
+    FirstInterface,
+}
+
+/// The mechanism the flexible body runs in.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MechanismSpec {
+    /// The spatial slider-crank of DESIGN section 7: a rigid crank about the global x axis
+    /// through the origin (pin at (0, 0, r) at t = 0), the flexible body as connecting rod
+    /// (its first interface at the crank pin through a spherical joint, its second at the
+    /// slider through a universal joint), and a slider on a rail parallel to x at
+    /// y = −offset, z = 0.
+    SliderCrank {
+        crank_length: f64,
+        /// Crank angular speed, rad/s (prescribed by a rotational driver).
+        crank_speed: f64,
+        offset: f64,
+        /// Slider mass, kg; default half the rod mass.
+        #[serde(default)]
+        slider_mass: Option<f64>,
+        /// Crank mass, kg (it is driven, so it only matters for reaction torques).
+        #[serde(default = "default_crank_mass")]
+        crank_mass: f64,
+    },
+}
+
+fn default_crank_mass() -> f64 {
+    0.5
+}
+
+/// Global loads.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Loads {
+    /// Gravitational acceleration, global frame, m/s²; none by default.
+    #[serde(default)]
+    pub gravity: Option<[f64; 3]>,
+}
+
+/// Effects forced on (`true`) or off (`false`); an absent effect is inferred.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EffectSwitches {
+    pub elasticity: Option<bool>,
+    pub heat_conduction: Option<bool>,
+    pub thermal_expansion: Option<bool>,
+    pub thermal_inertia_coupling: Option<bool>,
+    pub thermoelastic_heating: Option<bool>,
+    pub structural_damping: Option<bool>,
+    pub gravity: Option<bool>,
+}
+
+/// Reduction settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReductionSettings {
+    /// Number of structural fixed-interface normal modes Φ_ff.
+    #[serde(default = "default_structural_modes")]
+    pub structural_modes: usize,
+    /// Number of thermal fixed-interface modes Φ_TT.
+    #[serde(default = "default_thermal_modes")]
+    pub thermal_modes: usize,
+    /// Keep the thermal constraint modes Ψ_TT (one per patch coordinate).
+    #[serde(default = "yes")]
+    pub thermal_constraint_modes: bool,
+    /// Keep the thermally induced deformation modes Φ_fT, Ψ_fT.
+    #[serde(default = "yes")]
+    pub thermally_induced_modes: bool,
+    /// Modal damping ratio ζ of every structural mode (structural damping effect).
+    #[serde(default = "default_damping_ratio")]
+    pub damping_ratio: f64,
+}
+
+fn default_structural_modes() -> usize {
+    8
+}
+fn default_thermal_modes() -> usize {
+    6
+}
+fn default_damping_ratio() -> f64 {
+    0.01
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for ReductionSettings {
+    fn default() -> Self {
+        ReductionSettings {
+            structural_modes: default_structural_modes(),
+            thermal_modes: default_thermal_modes(),
+            thermal_constraint_modes: true,
+            thermally_induced_modes: true,
+            damping_ratio: default_damping_ratio(),
+        }
+    }
+}
+
+/// Time integration settings (monolithic solver and FMU co-simulation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSettings {
+    /// End time, s.
+    #[serde(default = "default_end_time")]
+    pub end_time: f64,
+    /// Fixed step size h, s.
+    #[serde(default = "default_step")]
+    pub step: f64,
+    /// Spectral radius at infinity ρ∞ of generalized-α, in [0, 1].
+    #[serde(default = "default_rho_inf")]
+    pub rho_inf: f64,
+}
+
+fn default_end_time() -> f64 {
+    0.2
+}
+fn default_step() -> f64 {
+    1e-4
+}
+fn default_rho_inf() -> f64 {
+    0.8
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings { end_time: default_end_time(), step: default_step(), rho_inf: default_rho_inf() }
+    }
+}
+
+/// Output settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSettings {
+    /// Write one history row every this many steps.
+    #[serde(default = "default_every")]
+    pub every: usize,
+    /// Write the VTK series.
+    #[serde(default = "yes")]
+    pub vtk: bool,
+    /// Number of VTK frames over the run.
+    #[serde(default = "default_vtk_frames")]
+    pub vtk_frames: usize,
+    /// Write PNG plots.
+    #[serde(default = "yes")]
+    pub plots: bool,
+}
+
+fn default_every() -> usize {
+    10
+}
+fn default_vtk_frames() -> usize {
+    40
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        OutputSettings { every: default_every(), vtk: true, vtk_frames: default_vtk_frames(), plots: true }
+    }
+}
