@@ -8,9 +8,13 @@
 //!
 //! The online stages (body, mechanism, FMI) read only [`ReducedBody`].
 
+mod craig_bampton;
 pub mod eigen;
 pub mod file;
 pub mod invariants;
+pub mod linalg;
+
+pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce};
 
 use crate::scene::{Effects, Material};
 use nalgebra::{DMatrix, DVector};

@@ -1,0 +1,37 @@
+//! What the subcommands share: reading the scene, the output folder, progress bars.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use thermoflex::scene::{self, Scene};
+
+/// The scene named on the command line, or the built-in default; with the directory that
+/// relative paths in it are resolved against.
+pub fn read_scene(path: Option<&Path>) -> Result<(Scene, PathBuf), String> {
+    match path {
+        Some(p) => {
+            let scene = scene::load(p).map_err(|e| e.to_string())?;
+            let dir = p.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+            Ok((scene, dir))
+        }
+        None => Ok((scene::default_scene(), PathBuf::from("."))),
+    }
+}
+
+/// The output folder: the one given, or `out/<scene name>`; created if missing.
+pub fn out_dir(given: Option<&Path>, scene: &Scene) -> Result<PathBuf, String> {
+    let dir = given.map(Path::to_path_buf).unwrap_or_else(|| Path::new("out").join(&scene.name));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create output folder {}: {e}", dir.display()))?;
+    Ok(dir)
+}
+
+/// A progress bar of `len` steps (hidden when stderr is not a terminal).
+pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(what.to_string());
+    bar
+}

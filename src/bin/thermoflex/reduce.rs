@@ -1,0 +1,96 @@
+//! `thermoflex reduce`: build the reduced body, save it, write `report.json` and print a
+//! summary.
+
+use crate::common;
+use serde_json::json;
+use std::path::PathBuf;
+use thermoflex::reduction::{self, Stage};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (TOML); the built-in default scene when absent.
+    scene: Option<PathBuf>,
+    /// Output folder (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let (scene, base) = common::read_scene(args.scene.as_deref())?;
+    let out = common::out_dir(args.out.as_deref(), &scene)?;
+    let bar = common::progress_bar(Stage::ALL.len() as u64, "reduce");
+    let (body, report) = reduction::reduce(&scene, &base, &mut |stage| {
+        bar.set_position(Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as u64);
+        bar.set_message(stage.label());
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let body_path = out.join("body.tfbody");
+    let t0 = std::time::Instant::now();
+    reduction::file::save(&body, &body_path).map_err(|e| e.to_string())?;
+    let save_s = t0.elapsed().as_secs_f64();
+    let bytes = std::fs::metadata(&body_path).map(|m| m.len()).unwrap_or(0);
+
+    let effects = scene_effects(&body.effects);
+    let n_free_patch = body.n_t - body.n_t_modes - body.n_t_inputs;
+    let json = json!({
+        "scene": scene.name,
+        "fe": {
+            "nodes": report.nodes,
+            "elements": report.elements,
+            "structural_dofs": report.structural_dofs,
+            "thermal_dofs": report.thermal_dofs,
+        },
+        "effects": effects,
+        "coordinates": {
+            "p_f": body.n_f,
+            "p_f_modal": body.n_f_modes,
+            "p_f_interface": body.n_f - body.n_f_modes,
+            "p_T": body.n_t,
+            "p_T_modal": body.n_t_modes,
+            "p_T_free_patch": n_free_patch,
+            "p_T_prescribed_inputs": body.n_t_inputs,
+        },
+        "structural": { "frequencies_hz": body.frequencies_hz },
+        "thermal": { "time_constants_s": body.time_constants_s },
+        "mass_kg": body.invariants.mass,
+        "timings_s": report.stage_seconds.iter().map(|(s, t)| (format!("{s:?}"), *t)).collect::<std::collections::BTreeMap<_, _>>(),
+        "total_s": report.total_seconds,
+        "save_s": save_s,
+        "body_file": body_path.display().to_string(),
+        "body_file_bytes": bytes,
+    });
+    let report_path = out.join("report.json");
+    std::fs::write(&report_path, serde_json::to_string_pretty(&json).expect("json"))
+        .map_err(|e| format!("cannot write {}: {e}", report_path.display()))?;
+
+    println!("thermoflex reduce: {}", scene.name);
+    println!("  FE model      {} nodes, {} elements, {} structural + {} thermal dofs", report.nodes, report.elements, report.structural_dofs, report.thermal_dofs);
+    println!("  effects       {}", effects.iter().map(|(n, on)| format!("{n}={}", if *on { "on" } else { "off" })).collect::<Vec<_>>().join(", "));
+    println!("  coordinates   p_f: {} ({} modal + {} interface), p_T: {} ({} modal + {} free patch + {} prescribed inputs)", body.n_f, body.n_f_modes, body.n_f - body.n_f_modes, body.n_t, body.n_t_modes, n_free_patch, body.n_t_inputs);
+    println!("  mass          {:.6} kg", body.invariants.mass);
+    if !body.frequencies_hz.is_empty() {
+        println!("  frequencies   {} Hz", body.frequencies_hz.iter().map(|f| format!("{f:.1}")).collect::<Vec<_>>().join(", "));
+    }
+    if !body.time_constants_s.is_empty() {
+        println!("  time consts   {} s", body.time_constants_s.iter().map(|t| format!("{t:.4}")).collect::<Vec<_>>().join(", "));
+    }
+    for (stage, t) in &report.stage_seconds {
+        println!("  {:<38} {:>8.3} s", stage.label(), t);
+    }
+    println!("  total                                  {:>8.3} s", report.total_seconds);
+    println!("  wrote {} ({} bytes) and {}", body_path.display(), bytes, report_path.display());
+    Ok(())
+}
+
+fn scene_effects(e: &thermoflex::scene::Effects) -> Vec<(&'static str, bool)> {
+    vec![
+        ("elasticity", e.elasticity),
+        ("heat_conduction", e.heat_conduction),
+        ("thermal_expansion", e.thermal_expansion),
+        ("thermal_inertia_coupling", e.thermal_inertia_coupling),
+        ("thermoelastic_heating", e.thermoelastic_heating),
+        ("structural_damping", e.structural_damping),
+        ("gravity", e.gravity),
+    ]
+}

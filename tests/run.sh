@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Runs every test: the Rust suite (unit, integration, doc tests, examples built) and, when
+# present, the Python/fmpy suite in its own venv. This is the README's test command and
+# what .ci/run runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo test --no-fail-fast
+if [ -f tests/run_python.sh ]; then
+  bash tests/run_python.sh
+fi
