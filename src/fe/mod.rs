@@ -9,10 +9,26 @@
 //! * `capacity` C (N×N) and `conductivity` K_T (N×N),
 //! * surface terms: convection H and its load, heat-flux load.
 //!
+//! Submodules: [`shape`] (reference elements), [`quadrature`] (Gauss rules), `element`
+//! (element kernels), `assembly`, `mesh` (generators, face selection), `gmsh` (import),
+//! `surface` (convection and flux terms).
+//!
 //! Degree-of-freedom numbering: node `a` has displacement dofs `3a, 3a+1, 3a+2` and
 //! temperature dof `a`. Nodal temperatures are rises `ϑ = T − T_ref`.
 
+mod assembly;
+mod element;
+mod gmsh;
+mod mesh;
+pub mod quadrature;
+pub mod shape;
+mod surface;
+
 pub use crate::scene::ElementKind;
+pub use assembly::{assemble, validate_material};
+pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
+pub use shape::vtk_cell;
+pub use surface::{convection, face_area, surface_load};
 
 /// Sparse matrix type used throughout the FE and reduction stages.
 pub type Sparse = faer::sparse::SparseColMat<usize, f64>;
