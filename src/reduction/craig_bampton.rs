@@ -820,7 +820,7 @@ fn reduce_thermal(
     let k_b = linalg::sparse_times(&k_full, &b_tt);
     let c_tt = symmetrize(&(b_tt.transpose() * &c_b));
     let k_tt = symmetrize(&(b_tt.transpose() * &k_b));
-    let ones = DMatrix::from_element(n, 1.0_f64, 1.0);
+    let ones = DMatrix::from_element(n, 1, 1.0_f64);
     let c1 = linalg::sparse_times(&model.capacity, &ones);
     let total_capacity: f64 = c1.sum();
     let mean = (b_tt.transpose() * &c1).column(0) / total_capacity;
