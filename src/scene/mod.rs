@@ -11,9 +11,10 @@ use serde::{Deserialize, Serialize};
 
 mod effects;
 mod load;
+mod validate;
 
-pub use effects::{Effect, Effects};
-pub use load::{SceneError, default_scene, from_toml_str, load};
+pub use effects::{Effect, EffectOrigin, EffectStatus, Effects};
+pub use load::{DEFAULT_SCENE, SceneError, default_scene, from_toml_str, load, load_with_dir, to_toml_string, validate};
 
 /// A complete scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,6 +100,20 @@ pub enum MeshSource {
 
 fn default_section_divisions() -> usize {
     1
+}
+
+impl MeshSource {
+    /// For a Gmsh mesh, its file path resolved against `base` (the scene file's directory,
+    /// see [`load_with_dir`]); `None` for generated meshes.
+    pub fn gmsh_path(&self, base: &std::path::Path) -> Option<std::path::PathBuf> {
+        match self {
+            MeshSource::Gmsh { path } => {
+                let p = std::path::Path::new(path);
+                Some(if p.is_absolute() { p.to_path_buf() } else { base.join(p) })
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Solid element types.
@@ -205,8 +220,11 @@ pub enum PatchLoad {
 }
 
 /// A scalar time history: a constant, or a piecewise-linear table (held constant outside
-/// its time range).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// its time range). In TOML: a number, or `{ time = [...], value = [...] }`.
+///
+/// Deserialised by hand (not `untagged`) so that a wrong value says what was expected
+/// instead of "did not match any variant".
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Signal {
     Constant(f64),
@@ -214,26 +232,72 @@ pub enum Signal {
 }
 
 impl Signal {
-    /// Value at time `t`.
+    /// Value at time `t` (linear interpolation in the table, held constant outside it;
+    /// NaN for an empty table — [`validate`] rejects those).
     pub fn at(&self, t: f64) -> f64 {
         match self {
             Signal::Constant(v) => *v,
             Signal::Table { time, value } => {
-                if time.is_empty() {
+                let n = time.len().min(value.len());
+                if n == 0 {
                     return f64::NAN;
                 }
                 if t <= time[0] {
                     return value[0];
                 }
-                for k in 1..time.len() {
+                for k in 1..n {
                     if t <= time[k] {
                         let s = (t - time[k - 1]) / (time[k] - time[k - 1]);
                         return value[k - 1] + s * (value[k] - value[k - 1]);
                     }
                 }
-                *value.last().unwrap()
+                value[n - 1]
             }
         }
+    }
+}
+
+impl<'de> Deserialize<'de> for Signal {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(SignalVisitor)
+    }
+}
+
+struct SignalVisitor;
+
+impl<'de> serde::de::Visitor<'de> for SignalVisitor {
+    type Value = Signal;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a number (a constant) or a table { time = [t0, t1, ...], value = [v0, v1, ...] }")
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Signal, E> {
+        Ok(Signal::Constant(v))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Signal, E> {
+        Ok(Signal::Constant(v as f64))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Signal, E> {
+        Ok(Signal::Constant(v as f64))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Signal, A::Error> {
+        use serde::de::Error;
+        let (mut time, mut value): (Option<Vec<f64>>, Option<Vec<f64>>) = (None, None);
+        while let Some(key) = map.next_key::<String>()? {
+            let slot = match key.as_str() {
+                "time" => &mut time,
+                "value" => &mut value,
+                other => return Err(A::Error::unknown_field(other, &["time", "value"])),
+            };
+            if slot.is_some() {
+                return Err(A::Error::custom(format!("duplicate field `{key}`")));
+            }
+            *slot = Some(map.next_value()?);
+        }
+        Ok(Signal::Table {
+            time: time.ok_or_else(|| A::Error::missing_field("time"))?,
+            value: value.ok_or_else(|| A::Error::missing_field("value"))?,
+        })
     }
 }
 

@@ -1,0 +1,376 @@
+//! Semantic validation of a parsed scene: the checks the TOML schema cannot express
+//! (positive lengths, material sanity, signal tables, unique names, consistent effects,
+//! solver settings). Every issue names the key path and what was expected; all issues of a
+//! scene are collected, not just the first.
+
+use super::effects::{EffectStatus, unmet_prerequisite};
+use super::{
+    BoxRegion, Effect, Effects, FaceSelection, FrameSpec, MechanismSpec, MeshSource, PatchLoad, Scene, Signal,
+};
+
+/// One problem: the key path (e.g. `body.patches[0].load.temperature.time`) and what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Issue {
+    pub key: String,
+    pub message: String,
+}
+
+/// All issues of `scene` (empty when it is valid).
+pub(super) fn issues(scene: &Scene) -> Vec<Issue> {
+    let mut c = Checker::default();
+    c.scene(scene);
+    c.issues
+}
+
+#[derive(Default)]
+struct Checker {
+    issues: Vec<Issue>,
+}
+
+/// What a signal's values must be.
+#[derive(Clone, Copy)]
+enum SignalKind {
+    /// Absolute temperature, K: finite and > 0.
+    AbsoluteTemperature,
+    /// Any finite number (heat flux, W/m²).
+    Finite,
+}
+
+impl Checker {
+    fn fail(&mut self, key: impl Into<String>, message: impl Into<String>) {
+        self.issues.push(Issue { key: key.into(), message: message.into() });
+    }
+
+    fn finite(&mut self, key: &str, v: f64, what: &str) -> bool {
+        if v.is_finite() {
+            true
+        } else {
+            self.fail(key, format!("expected a finite number ({what}), got {v}"));
+            false
+        }
+    }
+
+    fn positive(&mut self, key: &str, v: f64, what: &str) {
+        if self.finite(key, v, what) && v <= 0.0 {
+            self.fail(key, format!("expected a positive number ({what}), got {v}"));
+        }
+    }
+
+    fn non_negative(&mut self, key: &str, v: f64, what: &str) {
+        if self.finite(key, v, what) && v < 0.0 {
+            self.fail(key, format!("expected a number >= 0 ({what}), got {v}"));
+        }
+    }
+
+    fn count(&mut self, key: &str, n: usize, what: &str) {
+        if n == 0 {
+            self.fail(key, format!("expected at least 1 ({what}), got 0"));
+        }
+    }
+
+    fn vec3(&mut self, key: &str, v: &[f64; 3], what: &str) {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x, what);
+        }
+    }
+
+    fn name(&mut self, key: &str, name: &str) {
+        if name.trim().is_empty() {
+            self.fail(key, "expected a non-empty name");
+        }
+    }
+
+    fn unique_names<'a>(&mut self, list: &str, names: impl Iterator<Item = &'a str>) {
+        let mut seen: Vec<&str> = Vec::new();
+        for (i, n) in names.enumerate() {
+            if let Some(j) = seen.iter().position(|&s| s == n) {
+                self.fail(format!("{list}[{i}].name"), format!("expected a unique name, but `{n}` is also {list}[{j}].name"));
+            }
+            seen.push(n);
+        }
+    }
+
+    fn scene(&mut self, s: &Scene) {
+        let ident = s.name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !ident {
+            self.fail(
+                "name",
+                format!(
+                    "expected a name of letters, digits and `_` starting with a letter (it is the FMU's \
+                     model identifier and the output folder name), got `{}`",
+                    s.name
+                ),
+            );
+        }
+        self.mesh(&s.body.mesh);
+        self.material(s);
+        self.interfaces(s);
+        self.patches(s);
+        self.mechanism(s);
+        if let Some(g) = &s.loads.gravity {
+            self.vec3("loads.gravity", g, "m/s²");
+        }
+        self.reduction_and_effects(s);
+        self.solver(s);
+        if s.output.every == 0 {
+            self.fail("output.every", "expected at least 1 (write a history row every this many steps), got 0");
+        }
+        if s.output.vtk && s.output.vtk_frames == 0 {
+            self.fail("output.vtk_frames", "expected at least 1 frame when output.vtk = true, got 0");
+        }
+    }
+
+    fn mesh(&mut self, m: &MeshSource) {
+        match m {
+            MeshSource::BoxBar { length, width, height, divisions, .. } => {
+                self.positive("body.mesh.length", *length, "bar length, m");
+                self.positive("body.mesh.width", *width, "bar width, m");
+                self.positive("body.mesh.height", *height, "bar height, m");
+                for (i, d) in divisions.iter().enumerate() {
+                    self.count(&format!("body.mesh.divisions[{i}]"), *d, "element count");
+                }
+            }
+            MeshSource::RoundBar { length, radius, axial_divisions, section_divisions, .. } => {
+                self.positive("body.mesh.length", *length, "bar length, m");
+                self.positive("body.mesh.radius", *radius, "bar radius, m");
+                self.count("body.mesh.axial_divisions", *axial_divisions, "element layers along the axis");
+                self.count("body.mesh.section_divisions", *section_divisions, "cross-section refinement");
+            }
+            MeshSource::Gmsh { path } => {
+                if path.trim().is_empty() {
+                    self.fail("body.mesh.path", "expected the path of a Gmsh 4.1 .msh file, got an empty string");
+                }
+            }
+        }
+    }
+
+    fn material(&mut self, s: &Scene) {
+        let m = &s.body.material;
+        let k = "body.material";
+        self.positive(&format!("{k}.youngs_modulus"), m.youngs_modulus, "Young's modulus E, Pa");
+        if self.finite(&format!("{k}.poisson_ratio"), m.poisson_ratio, "Poisson's ratio")
+            && !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5)
+        {
+            self.fail(
+                format!("{k}.poisson_ratio"),
+                format!("expected -1 < ν < 0.5 (a stable isotropic solid), got {}", m.poisson_ratio),
+            );
+        }
+        self.positive(&format!("{k}.density"), m.density, "density ρ, kg/m³");
+        self.positive(&format!("{k}.conductivity"), m.conductivity, "thermal conductivity k, W/(m K)");
+        self.positive(&format!("{k}.specific_heat"), m.specific_heat, "specific heat c, J/(kg K)");
+        self.finite(&format!("{k}.expansion"), m.expansion, "expansion coefficient α, 1/K");
+        self.positive(
+            &format!("{k}.reference_temperature"),
+            m.reference_temperature,
+            "absolute reference temperature T_ref, K",
+        );
+    }
+
+    fn faces(&mut self, key: &str, f: &FaceSelection) {
+        if f.set.trim().is_empty() {
+            self.fail(format!("{key}.set"), "expected the name of a face set (end0, end1, lateral or a Gmsh physical group)");
+        }
+        if let Some(BoxRegion { min, max }) = &f.within {
+            self.vec3(&format!("{key}.within.min"), min, "m");
+            self.vec3(&format!("{key}.within.max"), max, "m");
+            for i in 0..3 {
+                if min[i] > max[i] {
+                    self.fail(
+                        format!("{key}.within"),
+                        format!("expected min <= max in every component, but min[{i}] = {} > max[{i}] = {}", min[i], max[i]),
+                    );
+                }
+            }
+        }
+    }
+
+    fn interfaces(&mut self, s: &Scene) {
+        let list = &s.body.interfaces;
+        for (i, itf) in list.iter().enumerate() {
+            let key = format!("body.interfaces[{i}]");
+            self.name(&format!("{key}.name"), &itf.name);
+            self.faces(&format!("{key}.faces"), &itf.faces);
+            if let Some(m) = &itf.master {
+                self.vec3(&format!("{key}.master"), m, "master node position, m");
+            }
+        }
+        self.unique_names("body.interfaces", list.iter().map(|i| i.name.as_str()));
+        if s.mechanism.is_some() && list.len() < 2 {
+            self.fail(
+                "body.interfaces",
+                format!("expected at least two interfaces (the joints of the mechanism attach to them), got {}", list.len()),
+            );
+        } else if !s.body.rigid {
+            let need = match s.body.frame {
+                FrameSpec::Chord => 2,
+                FrameSpec::FirstInterface => 1,
+            };
+            if list.len() < need {
+                self.fail(
+                    "body.interfaces",
+                    format!(
+                        "expected at least {need} interface{} for body.frame = {:?} (the body frame is built from them), got {}",
+                        if need == 1 { "" } else { "s" },
+                        s.body.frame,
+                        list.len()
+                    ),
+                );
+            }
+        }
+    }
+
+    fn signal(&mut self, key: &str, sig: &Signal, kind: SignalKind) {
+        let check_value = |c: &mut Checker, key: &str, v: f64| match kind {
+            SignalKind::AbsoluteTemperature => c.positive(key, v, "absolute temperature, K"),
+            SignalKind::Finite => {
+                c.finite(key, v, "W/m²");
+            }
+        };
+        match sig {
+            Signal::Constant(v) => check_value(self, key, *v),
+            Signal::Table { time, value } => {
+                if time.is_empty() {
+                    self.fail(format!("{key}.time"), "expected at least one entry in the signal table");
+                }
+                if time.len() != value.len() {
+                    self.fail(
+                        key,
+                        format!(
+                            "expected `time` and `value` of equal length, got {} times and {} values",
+                            time.len(),
+                            value.len()
+                        ),
+                    );
+                }
+                for (i, t) in time.iter().enumerate() {
+                    self.finite(&format!("{key}.time[{i}]"), *t, "time, s");
+                }
+                for w in 1..time.len() {
+                    if time[w].is_finite() && time[w - 1].is_finite() && time[w] <= time[w - 1] {
+                        self.fail(
+                            format!("{key}.time"),
+                            format!(
+                                "expected strictly increasing times, but time[{w}] = {} follows time[{}] = {}",
+                                time[w],
+                                w - 1,
+                                time[w - 1]
+                            ),
+                        );
+                        break;
+                    }
+                }
+                for (i, v) in value.iter().enumerate() {
+                    check_value(self, &format!("{key}.value[{i}]"), *v);
+                }
+            }
+        }
+    }
+
+    fn patches(&mut self, s: &Scene) {
+        for (i, p) in s.body.patches.iter().enumerate() {
+            let key = format!("body.patches[{i}]");
+            self.name(&format!("{key}.name"), &p.name);
+            self.faces(&format!("{key}.faces"), &p.faces);
+            match &p.load {
+                PatchLoad::Temperature { temperature } => {
+                    self.signal(&format!("{key}.load.temperature"), temperature, SignalKind::AbsoluteTemperature);
+                    if !s.reduction.thermal_constraint_modes {
+                        self.fail(
+                            format!("{key}.load"),
+                            "a prescribed temperature needs reduction.thermal_constraint_modes = true: the patch \
+                             temperature is an interface coordinate of the reduced model, and without the thermal \
+                             constraint modes Ψ_TT there is no coordinate to prescribe",
+                        );
+                    }
+                }
+                PatchLoad::HeatFlux { flux } => {
+                    self.signal(&format!("{key}.load.flux"), flux, SignalKind::Finite);
+                }
+                PatchLoad::Convection { film_coefficient, ambient } => {
+                    self.positive(&format!("{key}.load.film_coefficient"), *film_coefficient, "film coefficient h, W/(m² K)");
+                    self.signal(&format!("{key}.load.ambient"), ambient, SignalKind::AbsoluteTemperature);
+                }
+            }
+        }
+        self.unique_names("body.patches", s.body.patches.iter().map(|p| p.name.as_str()));
+    }
+
+    fn mechanism(&mut self, s: &Scene) {
+        let Some(MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, crank_mass }) = &s.mechanism
+        else {
+            return;
+        };
+        self.positive("mechanism.crank_length", *crank_length, "crank length r, m");
+        self.finite("mechanism.crank_speed", *crank_speed, "crank speed, rad/s");
+        self.finite("mechanism.offset", *offset, "slider offset e, m");
+        if let Some(m) = slider_mass {
+            self.positive("mechanism.slider_mass", *m, "slider mass, kg");
+        }
+        self.positive("mechanism.crank_mass", *crank_mass, "crank mass, kg");
+        // The slider position x_s = √(L² − e² − r² + 2 e r sin φ) is real for every crank
+        // angle only if L ≥ r + |e|.
+        let rod = match &s.body.mesh {
+            MeshSource::BoxBar { length, .. } | MeshSource::RoundBar { length, .. } => Some(*length),
+            MeshSource::Gmsh { .. } => None,
+        };
+        if let Some(l) = rod {
+            let reach = crank_length + offset.abs();
+            if l.is_finite() && reach.is_finite() && l <= reach {
+                self.fail(
+                    "mechanism.crank_length",
+                    format!(
+                        "the crank cannot turn a full revolution: the rod length {l} m must exceed \
+                         crank_length + |offset| = {reach} m"
+                    ),
+                );
+            }
+        }
+    }
+
+    fn reduction_and_effects(&mut self, s: &Scene) {
+        self.non_negative("reduction.damping_ratio", s.reduction.damping_ratio, "modal damping ratio ζ");
+        // Contradictory forced switches: forced on while a prerequisite is off.
+        let report: Vec<EffectStatus> = Effects::report(s);
+        for (i, e) in Effect::ALL.into_iter().enumerate() {
+            if e.switch(&s.effects) == Some(true) {
+                if let Some(unmet) = unmet_prerequisite(e, s, &report[..i]) {
+                    self.fail(format!("effects.{}", e.name()), format!("cannot be forced on: {unmet}"));
+                }
+            }
+        }
+        if s.effects.thermoelastic_heating == Some(true) {
+            self.fail(
+                "effects.thermoelastic_heating",
+                "thermoelastic heating is not implemented yet: remove the key or set it to false",
+            );
+        }
+        if s.effects.structural_damping == Some(true) && s.reduction.damping_ratio == 0.0 {
+            self.fail("effects.structural_damping", "forced on, but reduction.damping_ratio = 0: set a positive ratio");
+        }
+        if s.effects.gravity == Some(true) && s.loads.gravity.is_none() {
+            self.fail("effects.gravity", "forced on, but there is no loads.gravity vector (m/s²) to apply");
+        }
+        let fx = Effects::resolve(s);
+        if fx.heat_conduction && s.reduction.thermal_modes == 0 && !s.reduction.thermal_constraint_modes {
+            self.fail(
+                "reduction.thermal_modes",
+                "heat conduction is on, but with thermal_modes = 0 and thermal_constraint_modes = false the \
+                 reduced model has no thermal coordinates",
+            );
+        }
+    }
+
+    fn solver(&mut self, s: &Scene) {
+        let v = &s.solver;
+        self.positive("solver.end_time", v.end_time, "end time, s");
+        self.positive("solver.step", v.step, "step size h, s");
+        if v.step.is_finite() && v.end_time.is_finite() && v.step > v.end_time && v.end_time > 0.0 {
+            self.fail("solver.step", format!("expected step <= end_time = {} s, got {} s", v.end_time, v.step));
+        }
+        if self.finite("solver.rho_inf", v.rho_inf, "spectral radius ρ∞") && !(0.0..=1.0).contains(&v.rho_inf) {
+            self.fail("solver.rho_inf", format!("expected 0 <= ρ∞ <= 1, got {}", v.rho_inf));
+        }
+    }
+}
