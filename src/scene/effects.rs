@@ -197,9 +197,12 @@ fn decide(scene: &Scene) -> [EffectStatus; 7] {
                 origin: EffectOrigin::Inferred,
                 reason: format!("inferred: {unmet}"),
             },
-            (None, None) => {
-                EffectStatus { effect: e, on: inferred, origin: EffectOrigin::Inferred, reason: format!("inferred: {why}") }
-            }
+            (None, None) => EffectStatus {
+                effect: e,
+                on: inferred,
+                origin: EffectOrigin::Inferred,
+                reason: format!("inferred: {why}"),
+            },
         };
         out.push(status);
     }

@@ -115,7 +115,10 @@ fn parse_error(text: &str, origin: &str, e: &toml::de::Error) -> SceneError {
         Some(k) if !k.is_empty() => format!("key `{k}`: "),
         _ => String::new(),
     };
-    SceneError::Parse { path: origin.into(), message: format!("{}: {key}{message}{}", position(text, span.start), snippet(text, &span)) }
+    SceneError::Parse {
+        path: origin.into(),
+        message: format!("{}: {key}{message}{}", position(text, span.start), snippet(text, &span)),
+    }
 }
 
 fn invalid_at(text: &str, origin: &str, found: &[Issue]) -> SceneError {
@@ -252,9 +255,10 @@ fn find_key(t: &DeTable<'_>, name: &str) -> Option<(String, Range<usize>)> {
     fn in_value(v: &DeValue<'_>, name: &str) -> Option<(String, Range<usize>)> {
         match v {
             DeValue::Table(t) => find_key(t, name).map(|(p, s)| (format!(".{p}"), s)),
-            DeValue::Array(a) => a.iter().enumerate().find_map(|(i, e)| {
-                in_value(e.get_ref(), name).map(|(p, s)| (format!("[{i}]{p}"), s))
-            }),
+            DeValue::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, e)| in_value(e.get_ref(), name).map(|(p, s)| (format!("[{i}]{p}"), s))),
             _ => None,
         }
     }

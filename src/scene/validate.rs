@@ -84,7 +84,10 @@ impl Checker {
         let mut seen: Vec<&str> = Vec::new();
         for (i, n) in names.enumerate() {
             if let Some(j) = seen.iter().position(|&s| s == n) {
-                self.fail(format!("{list}[{i}].name"), format!("expected a unique name, but `{n}` is also {list}[{j}].name"));
+                self.fail(
+                    format!("{list}[{i}].name"),
+                    format!("expected a unique name, but `{n}` is also {list}[{j}].name"),
+                );
             }
             seen.push(n);
         }
@@ -170,7 +173,10 @@ impl Checker {
 
     fn faces(&mut self, key: &str, f: &FaceSelection) {
         if f.set.trim().is_empty() {
-            self.fail(format!("{key}.set"), "expected the name of a face set (end0, end1, lateral or a Gmsh physical group)");
+            self.fail(
+                format!("{key}.set"),
+                "expected the name of a face set (end0, end1, lateral or a Gmsh physical group)",
+            );
         }
         if let Some(BoxRegion { min, max }) = &f.within {
             self.vec3(&format!("{key}.within.min"), min, "m");
@@ -179,7 +185,10 @@ impl Checker {
                 if min[i] > max[i] {
                     self.fail(
                         format!("{key}.within"),
-                        format!("expected min <= max in every component, but min[{i}] = {} > max[{i}] = {}", min[i], max[i]),
+                        format!(
+                            "expected min <= max in every component, but min[{i}] = {} > max[{i}] = {}",
+                            min[i], max[i]
+                        ),
                     );
                 }
             }
@@ -200,7 +209,10 @@ impl Checker {
         if s.mechanism.is_some() && list.len() < 2 {
             self.fail(
                 "body.interfaces",
-                format!("expected at least two interfaces (the joints of the mechanism attach to them), got {}", list.len()),
+                format!(
+                    "expected at least two interfaces (the joints of the mechanism attach to them), got {}",
+                    list.len()
+                ),
             );
         } else if !s.body.rigid {
             let need = match s.body.frame {
@@ -289,7 +301,11 @@ impl Checker {
                     self.signal(&format!("{key}.load.flux"), flux, SignalKind::Finite);
                 }
                 PatchLoad::Convection { film_coefficient, ambient } => {
-                    self.positive(&format!("{key}.load.film_coefficient"), *film_coefficient, "film coefficient h, W/(m² K)");
+                    self.positive(
+                        &format!("{key}.load.film_coefficient"),
+                        *film_coefficient,
+                        "film coefficient h, W/(m² K)",
+                    );
                     self.signal(&format!("{key}.load.ambient"), ambient, SignalKind::AbsoluteTemperature);
                 }
             }
@@ -298,7 +314,8 @@ impl Checker {
     }
 
     fn mechanism(&mut self, s: &Scene) {
-        let Some(MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, crank_mass }) = &s.mechanism
+        let Some(MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, crank_mass }) =
+            &s.mechanism
         else {
             return;
         };
