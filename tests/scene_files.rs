@@ -159,3 +159,19 @@ fn effects_report_says_why() {
     let text = tic.to_string();
     assert!(text.starts_with("thermal_inertia_coupling") && text.contains("off"), "{text}");
 }
+
+#[test]
+fn minimal_scene_in_docs_parses_with_the_stated_effects() {
+    use Effect::*;
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scenes.md")).expect("docs");
+    let section = doc.split("## A minimal scene").nth(1).expect("section");
+    // The indented code block of the section.
+    let text: String = section
+        .lines()
+        .skip_while(|l| !l.starts_with("    "))
+        .take_while(|l| l.starts_with("    ") || l.is_empty())
+        .map(|l| format!("{}\n", l.strip_prefix("    ").unwrap_or(l)))
+        .collect();
+    let s = from_toml_str(&text, "docs/scenes.md").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(on(&s), [Elasticity, HeatConduction, ThermalExpansion, ThermalInertiaCoupling, StructuralDamping]);
+}
