@@ -15,7 +15,9 @@ for name in f.getGlyphOrder():
     pen = TTGlyphPen(None)
     rec.replay(pen)
     pen.moveTo((0, 0)); pen.lineTo((0, 1)); pen.lineTo((0, 0)); pen.closePath()
-    glyf[name] = pen.glyph()
-    adv, lsb = f['hmtx'][name]
-    f['hmtx'][name] = (adv, 0)
+    new = pen.glyph()
+    new.recalcBounds(glyf)
+    glyf[name] = new
+    adv, _ = f['hmtx'][name]
+    f['hmtx'][name] = (adv, min(0, new.xMin))
 f.save(sys.argv[2])
