@@ -77,7 +77,10 @@ fn loglog_plot_with_pareto_front() {
 /// The surface of a square bar (length 0.3 m, 6 mm side, 30 segments) as quads, placed
 /// as the connecting rod of the slider-crank at crank angle φ; temperatures peak on a
 /// band at mid-span.
-fn rod_at(phi: f64) -> (Vec<[f64; 3]>, Vec<f64>, Vec<Vec<usize>>, [f64; 3]) {
+/// Node positions, node temperatures, faces and the crank pin.
+type Rod = (Vec<[f64; 3]>, Vec<f64>, Vec<Vec<usize>>, [f64; 3]);
+
+fn rod_at(phi: f64) -> Rod {
     let (l, r, e, a, n) = (0.30, 0.15, 0.10, 0.003, 30);
     let pin = [0.0, -r * phi.sin(), r * phi.cos()];
     let xs = (l * l - (pin[1] + e).powi(2) - pin[2].powi(2)).sqrt();

@@ -307,10 +307,8 @@ pub fn read_vtu(path: &Path) -> Result<UnstructuredGrid, OutputError> {
                 }
                 _ => {}
             },
-            Event::Text(t) => {
-                if current.is_some() {
-                    body.push_str(&t.unescape().map_err(|e| bad(e.to_string()))?);
-                }
+            Event::Text(t) if current.is_some() => {
+                body.push_str(&t.unescape().map_err(|e| bad(e.to_string()))?);
             }
             Event::End(e) if e.name().as_ref() == b"DataArray" => {
                 let Some((name, ty, nc, format)) = current.take() else { continue };

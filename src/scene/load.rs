@@ -228,7 +228,7 @@ fn span_of(root: &Spanned<DeTable<'_>>, key: &str) -> Option<Range<usize>> {
         let mut cur: &DeValue<'_> = v.get_ref();
         for idx in indices.split(']').filter(|s| !s.is_empty()) {
             let element = match (cur, idx.trim_start_matches('[').parse::<usize>()) {
-                (DeValue::Array(a), Ok(i)) => a.iter().nth(i),
+                (DeValue::Array(a), Ok(i)) => a.get(i),
                 _ => None,
             };
             let Some(e) = element else { return best };
@@ -277,7 +277,7 @@ fn table_at<'a, 'i>(root: &'a Spanned<DeTable<'i>>, key: &str) -> Option<&'a DeT
         for idx in indices.split(']').filter(|s| !s.is_empty()) {
             let i: usize = idx.trim_start_matches('[').parse().ok()?;
             cur = match cur {
-                DeValue::Array(a) => a.iter().nth(i)?.get_ref(),
+                DeValue::Array(a) => a.get(i)?.get_ref(),
                 _ => return None,
             };
         }
