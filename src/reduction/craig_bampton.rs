@@ -164,87 +164,77 @@ pub fn reduce(
     // ---- structural part ----
     let structure = StructuralDofs::new(&mesh, &interfaces, body.frame);
     let elastic = effects.elasticity && !body.rigid;
-    let (b_ff, b_ft, frequencies_hz, k_red) = if elastic {
+    let expands = effects.thermal_expansion && !body.rigid && thermal.is_some();
+    let n_red = structure.n_red();
+    let mut b_ff = DMatrix::zeros(n_red, 0);
+    let mut b_ft = DMatrix::zeros(n_red, n_t);
+    let mut frequencies_hz = Vec::new();
+    let mut k_ff = DMatrix::zeros(0, 0);
+    let mut k_ft = DMatrix::zeros(0, n_t);
+    if elastic || expands {
         progress(Stage::StructuralConstraintModes);
         let k_red = structure.transform(&model.stiffness);
         let parts = structure.partition(&k_red);
+        // One factorisation of K_ii (all interfaces fixed) serves the constraint modes, the
+        // eigensolver and the thermally induced modes.
         let k_ii_factor = Cholesky::new(&parts.ii).map_err(|e| ReductionError::Numerics {
             stage: "structural constraint modes",
             message: format!("K_ii (all interfaces fixed) cannot be factored: {e}; is every part of the mesh attached to an interface?"),
         })?;
-        let psi = -k_ii_factor.solve(&parts.ic);
-        lap(Stage::StructuralConstraintModes, &mut times, &mut clock);
-
-        progress(Stage::StructuralModes);
-        let m3 = mass_3d(&model.mass);
-        let m_red = structure.transform(&m3);
-        let m_ii = structure.partition(&m_red).ii;
-        let pairs = eigen::lowest_eigenpairs_with(
-            &k_ii_factor,
-            &parts.ii,
-            &m_ii,
-            settings.structural_modes,
-            &EigenOptions::default(),
-        )
-        .map_err(|e| ReductionError::Numerics { stage: "structural modes", message: e.to_string() })?;
-        let freqs: Vec<f64> =
-            pairs.values.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
-        lap(Stage::StructuralModes, &mut times, &mut clock);
-
-        let n_k = pairs.values.len();
-        let n_c = structure.n_c();
-        let mut b_ff = DMatrix::zeros(structure.n_red(), n_k + n_c);
-        structure.scatter_internal(&pairs.vectors, &mut b_ff, 0);
-        structure.scatter_internal(&psi, &mut b_ff, n_k);
-        for c in 0..n_c {
-            b_ff[(structure.n_i() + c, n_k + c)] = 1.0;
-        }
-
-        progress(Stage::ThermallyInducedModes);
-        let b_ft = match (&thermal, effects.thermal_expansion && settings.thermally_induced_modes) {
-            (Some(t), true) => {
-                // K_ii Φ_fT = (K_uT B_TT)_i, interfaces fixed (zero rows at c).
-                let load = structure.transform_rows(&linalg::sparse_times(&model.thermal_stress, &t.b_tt));
-                let load_i = load.rows(0, structure.n_i()).into_owned();
-                let x = k_ii_factor.solve(&load_i);
-                let mut b = DMatrix::zeros(structure.n_red(), n_t);
-                structure.scatter_internal(&x, &mut b, 0);
-                b
+        if elastic {
+            let psi = -k_ii_factor.solve(&parts.ic);
+            lap(Stage::StructuralConstraintModes, &mut times, &mut clock);
+            progress(Stage::StructuralModes);
+            let m_ii = structure.partition(&structure.transform(&mass_3d(&model.mass))).ii;
+            let pairs = eigen::lowest_eigenpairs_with(
+                &k_ii_factor,
+                &parts.ii,
+                &m_ii,
+                settings.structural_modes,
+                &EigenOptions::default(),
+            )
+            .map_err(|e| ReductionError::Numerics { stage: "structural modes", message: e.to_string() })?;
+            frequencies_hz =
+                pairs.values.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
+            lap(Stage::StructuralModes, &mut times, &mut clock);
+            let (n_k, n_c) = (pairs.values.len(), structure.n_c());
+            b_ff = DMatrix::zeros(n_red, n_k + n_c);
+            structure.scatter_internal(&pairs.vectors, &mut b_ff, 0);
+            structure.scatter_internal(&psi, &mut b_ff, n_k);
+            for c in 0..n_c {
+                b_ff[(structure.n_i() + c, n_k + c)] = 1.0;
             }
-            _ => DMatrix::zeros(structure.n_red(), n_t),
+        }
+        // Tᵀ K_uT B_TT: the thermal-stress load of every thermal basis field.
+        let thermal_load = match (&thermal, expands) {
+            (Some(t), true) => Some(structure.transform_rows(&linalg::sparse_times(&model.thermal_stress, &t.b_tt))),
+            _ => None,
         };
-        lap(Stage::ThermallyInducedModes, &mut times, &mut clock);
-        (b_ff, b_ft, freqs, Some(k_red))
-    } else {
-        (DMatrix::zeros(structure.n_red(), 0), DMatrix::zeros(structure.n_red(), n_t), Vec::new(), None)
-    };
+        if let (Some(load), true) = (&thermal_load, settings.thermally_induced_modes) {
+            progress(Stage::ThermallyInducedModes);
+            // K_ii Φ_fT = (K_uT B_TT)_i with the interfaces fixed (zero rows at c).
+            let x = k_ii_factor.solve(&load.rows(0, structure.n_i()).into_owned());
+            structure.scatter_internal(&x, &mut b_ft, 0);
+            lap(Stage::ThermallyInducedModes, &mut times, &mut clock);
+        }
+        if elastic {
+            k_ff = symmetrize(&(b_ff.transpose() * linalg::sparse_times(&k_red, &b_ff)));
+            k_ft = match &thermal_load {
+                Some(load) => b_ff.transpose() * (linalg::sparse_times(&k_red, &b_ft) - load),
+                None => DMatrix::zeros(b_ff.ncols(), n_t),
+            };
+        }
+    }
     let n_f = b_ff.ncols();
     let n_f_modes = frequencies_hz.len();
 
     // ---- reduced matrices and invariants ----
     progress(Stage::ReducedMatrices);
-    let mut basis = DMatrix::zeros(structure.n_red(), n_f + n_t);
+    let mut basis = DMatrix::zeros(n_red, n_f + n_t);
     basis.columns_mut(0, n_f).copy_from(&b_ff);
     basis.columns_mut(n_f, n_t).copy_from(&b_ft);
     let phi_nodal = structure.to_nodal(&basis);
     let invariants = Invariants::from_nodal(&model.mass, &mesh.nodes, &phi_nodal);
-
-    let (k_ff, k_ft) = match &k_red {
-        Some(k_red) => {
-            let kb = linalg::sparse_times(k_red, &b_ff);
-            let k_ff = symmetrize(&(b_ff.transpose() * &kb));
-            let k_ft = match &thermal {
-                Some(t) if effects.thermal_expansion => {
-                    let k_bft = linalg::sparse_times(k_red, &b_ft);
-                    let kut_btt = structure.transform_rows(&linalg::sparse_times(&model.thermal_stress, &t.b_tt));
-                    b_ff.transpose() * (k_bft - kut_btt)
-                }
-                _ => DMatrix::zeros(n_f, n_t),
-            };
-            (k_ff, k_ft)
-        }
-        None => (DMatrix::zeros(0, 0), DMatrix::zeros(0, n_t)),
-    };
     let m_ff = mass_ff(&invariants, n_f);
     let d_ff = if effects.structural_damping && n_f > 0 {
         modal_damping(&k_ff, &m_ff, settings.damping_ratio)
