@@ -1,2 +1,569 @@
-//! The project's own sparse symmetric-definite eigensolver (shift-invert block Lanczos on a
-//! faer sparse Cholesky). Filled in by the eigensolver work.
+//! The project's own eigensolver for the lowest eigenpairs of a sparse symmetric-definite
+//! pencil `K v = λ M v` (K symmetric positive semi-definite, M symmetric positive
+//! definite): the fixed-interface structural modes (K_ii, M_ii) and thermal modes
+//! (K_T,ii + H_ii, C_ii) of the Craig-Bampton reduction (DESIGN section 5).
+//!
+//! Method (sparse path): shift-invert block Lanczos on a faer sparse Cholesky of
+//! `K − σM`, with full M-reorthogonalisation and thick restarts.
+//!
+//! * The operator `Op = (K − σM)⁻¹ M` is self-adjoint in the M-inner product; its largest
+//!   eigenvalues `ν = 1/(λ − σ)` belong to the eigenvalues λ nearest above σ.
+//! * The basis V is kept M-orthonormal (block classical Gram-Schmidt, twice, then
+//!   column-wise inside the block); the projection `T = Vᵀ M Op V` is filled explicitly
+//!   from the Gram-Schmidt coefficients, so a random vector that replaces a deflated
+//!   direction (an invariant subspace was found) needs no special treatment.
+//! * The block is larger than any multiplicity met in practice (default
+//!   `min(count + 8, 2 count)`), so exact pairs of a round or square bar are all found: a
+//!   block Krylov space captures an eigenspace of multiplicity up to the block size.
+//! * When the basis is full it is restarted from the best Ritz vectors plus the unexpanded
+//!   last block; this keeps the Krylov relation (`Op Y = Y Θ + F B`), so nothing is lost.
+//!
+//! Convergence test, per Ritz pair (θ its Rayleigh quotient `yᵀKy / yᵀMy`, y the Ritz
+//! vector), on the true residual `r = K y − θ M y` (2-norms):
+//!
+//! `‖r‖ ≤ tol · (|θ| + |σ|) · ‖M y‖`  or  `‖r‖ ≤ 100 ε (‖K‖₁ + |θ| ‖M‖₁) ‖y‖`.
+//!
+//! The first is the relative residual `‖K y − θ M y‖ / ‖K y‖` (for an eigenvector
+//! `‖K y‖ = |θ| ‖M y‖`), with |σ| added so that zero eigenvalues of a free body, found with
+//! a negative shift, are measured on the scale of the shift. The second accepts a residual
+//! that is at the rounding level of evaluating `K y` itself: on a fine FE mesh
+//! `‖K‖ / λ₁` can reach 10⁷ or more and a relative residual of 10⁻¹⁰ is then below what
+//! double precision can represent. Eigenvalue errors are quadratic in the residual.
+//!
+//! Small problems (dimension ≤ [`DENSE_LIMIT`], or `count ≥ dim / 2`) take a dense path:
+//! Cholesky-reduce the pencil, `L⁻¹ K L⁻ᵀ`, and nalgebra's `SymmetricEigen` (scaled by a
+//! power of two to unit size first). faer's `partial_self_adjoint_eigen` is not used: it
+//! hangs on repeated eigenvalues.
+
+use super::linalg::{self, Cholesky, LinalgError};
+use crate::fe::Sparse;
+use nalgebra::DMatrix;
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// Problems up to this dimension are solved densely.
+pub const DENSE_LIMIT: usize = 400;
+
+/// Options of [`lowest_eigenpairs`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct EigenOptions {
+    /// Shift σ: the factorised matrix is `K − σM`, which must be positive definite, so σ
+    /// must lie below the lowest eigenvalue. Use a negative shift when K is singular (a
+    /// free-free or insulated body has zero eigenvalues), e.g. −(a small fraction of the
+    /// lowest elastic eigenvalue).
+    pub shift: f64,
+    /// Relative residual a Ritz pair must reach (see the module docs).
+    pub tol: f64,
+    /// Most block iterations (one batched solve with `K − σM` each).
+    pub max_iterations: usize,
+    /// Block size; `None` chooses `min(count + 8, 2 count)`. It must exceed the largest
+    /// multiplicity among the wanted eigenvalues.
+    pub block_size: Option<usize>,
+}
+
+impl Default for EigenOptions {
+    fn default() -> Self {
+        EigenOptions { shift: 0.0, tol: 1e-10, max_iterations: 300, block_size: None }
+    }
+}
+
+/// The lowest eigenpairs: ascending `values`, and `vectors` (one column per value)
+/// M-orthonormal, `Vᵀ M V = I`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Eigenpairs {
+    pub values: Vec<f64>,
+    pub vectors: DMatrix<f64>,
+}
+
+/// Why the eigenpairs could not be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum EigenError {
+    #[error(
+        "the pencil needs square K and M of one size, got K {k_rows}×{k_cols} and M {m_rows}×{m_cols}"
+    )]
+    Shape { k_rows: usize, k_cols: usize, m_rows: usize, m_cols: usize },
+    #[error("the factorisation has dimension {factor} but the pencil has dimension {dim}")]
+    FactorDimension { factor: usize, dim: usize },
+    #[error("asked for {count} eigenpairs of a pencil of dimension {dim}")]
+    TooMany { count: usize, dim: usize },
+    #[error("invalid eigensolver options: {0}")]
+    Options(String),
+    #[error("{matrix} has a non-finite entry: {source}")]
+    NotFinite { matrix: &'static str, source: LinalgError },
+    #[error("the mass (capacity) matrix M is not positive definite: {0}")]
+    MassNotPositiveDefinite(String),
+    #[error(
+        "K − σM with shift σ = {shift} is not positive definite ({source}); the shift must lie \
+         below the lowest eigenvalue — use a negative shift when K is singular (free-free or \
+         insulated body)"
+    )]
+    ShiftNotBelowSpectrum { shift: f64, source: LinalgError },
+    #[error(
+        "the eigensolver did not converge: {converged} of {requested} eigenpairs reached the \
+         relative residual {tol:e} after {iterations} block iterations (worst residual {worst:e})"
+    )]
+    NotConverged { converged: usize, requested: usize, iterations: usize, tol: f64, worst: f64 },
+}
+
+/// The lowest `count` eigenpairs of the pencil (K, M); see the module docs for the method
+/// and the convergence test. `count = 0` gives an empty result.
+pub fn lowest_eigenpairs(
+    k: &Sparse,
+    m: &Sparse,
+    count: usize,
+    opts: &EigenOptions,
+) -> Result<Eigenpairs, EigenError> {
+    let n = check_pencil(k, m, count, opts)?;
+    if count == 0 {
+        return Ok(empty(n));
+    }
+    if use_dense(n, count) {
+        return dense_eigenpairs(k, m, count);
+    }
+    let shifted = if opts.shift == 0.0 { k.clone() } else { linalg::sparse_add(k, -opts.shift, m) };
+    let factor = Cholesky::new(&shifted)
+        .map_err(|source| EigenError::ShiftNotBelowSpectrum { shift: opts.shift, source })?;
+    block_lanczos(&factor, k, m, count, opts)
+}
+
+/// As [`lowest_eigenpairs`], reusing a factorisation `factor` of `K − σM` with
+/// σ = `opts.shift` (e.g. the factorisation of K_ii the constraint modes need anyway).
+pub fn lowest_eigenpairs_with(
+    factor: &Cholesky,
+    k: &Sparse,
+    m: &Sparse,
+    count: usize,
+    opts: &EigenOptions,
+) -> Result<Eigenpairs, EigenError> {
+    let n = check_pencil(k, m, count, opts)?;
+    if factor.dim() != n {
+        return Err(EigenError::FactorDimension { factor: factor.dim(), dim: n });
+    }
+    if count == 0 {
+        return Ok(empty(n));
+    }
+    if use_dense(n, count) {
+        return dense_eigenpairs(k, m, count);
+    }
+    block_lanczos(factor, k, m, count, opts)
+}
+
+fn empty(n: usize) -> Eigenpairs {
+    Eigenpairs { values: Vec::new(), vectors: DMatrix::zeros(n, 0) }
+}
+
+fn use_dense(n: usize, count: usize) -> bool {
+    n <= DENSE_LIMIT || 2 * count >= n
+}
+
+/// Validate shapes, count and options; return the dimension.
+fn check_pencil(k: &Sparse, m: &Sparse, count: usize, opts: &EigenOptions) -> Result<usize, EigenError> {
+    let n = k.nrows();
+    if k.ncols() != n || m.nrows() != n || m.ncols() != n {
+        return Err(EigenError::Shape {
+            k_rows: k.nrows(),
+            k_cols: k.ncols(),
+            m_rows: m.nrows(),
+            m_cols: m.ncols(),
+        });
+    }
+    if count > n {
+        return Err(EigenError::TooMany { count, dim: n });
+    }
+    if !(opts.tol > 0.0 && opts.tol < 1.0) {
+        return Err(EigenError::Options(format!("tol must lie in (0, 1), got {}", opts.tol)));
+    }
+    if !opts.shift.is_finite() {
+        return Err(EigenError::Options(format!("shift must be finite, got {}", opts.shift)));
+    }
+    if opts.max_iterations == 0 {
+        return Err(EigenError::Options("max_iterations must be at least 1".into()));
+    }
+    if opts.block_size == Some(0) {
+        return Err(EigenError::Options("block_size must be at least 1".into()));
+    }
+    linalg::check_finite(k).map_err(|source| EigenError::NotFinite { matrix: "K", source })?;
+    linalg::check_finite(m).map_err(|source| EigenError::NotFinite { matrix: "M", source })?;
+    // A positive diagonal is necessary for M > 0 and costs nothing; the sparse path also
+    // refuses any vector with yᵀMy ≤ 0 that it meets.
+    if let Some((i, d)) = linalg::diagonal(m).into_iter().enumerate().find(|&(_, d)| !(d > 0.0)) {
+        return Err(EigenError::MassNotPositiveDefinite(format!("diagonal entry {i} is {d}")));
+    }
+    Ok(n)
+}
+
+/// Dense path: the lowest `count` eigenpairs of the sparse pencil via dense matrices.
+fn dense_eigenpairs(k: &Sparse, m: &Sparse, count: usize) -> Result<Eigenpairs, EigenError> {
+    let (values, vectors) = dense_pencil(&linalg::to_dense(k), &linalg::to_dense(m), count)?;
+    Ok(Eigenpairs { values, vectors })
+}
+
+/// The lowest `count` eigenpairs of the dense symmetric pencil (A, B), B positive
+/// definite: `B = L Lᵀ`, eigen-decompose `L⁻¹ A L⁻ᵀ = Y Λ Yᵀ`, `V = L⁻ᵀ Y` (so
+/// `Vᵀ B V = I`). Both matrices are symmetrised first.
+fn dense_pencil(a: &DMatrix<f64>, b: &DMatrix<f64>, count: usize) -> Result<(Vec<f64>, DMatrix<f64>), EigenError> {
+    let n = a.nrows();
+    let sym = |x: &DMatrix<f64>| (x + x.transpose()) * 0.5;
+    let chol = nalgebra::Cholesky::new(sym(b)).ok_or_else(|| {
+        EigenError::MassNotPositiveDefinite("its dense Cholesky factorisation failed".into())
+    })?;
+    let l = chol.l();
+    // L⁻¹ A, then L⁻¹ (L⁻¹ A)ᵀ = L⁻¹ A L⁻ᵀ (A symmetric).
+    let la = l.solve_lower_triangular(&sym(a)).ok_or_else(|| {
+        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
+    })?;
+    let c = l.solve_lower_triangular(&la.transpose()).ok_or_else(|| {
+        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
+    })?;
+    // Scale by a power of two (exact) so the eigensolver works near unit size.
+    let amax = c.amax();
+    let scale = if amax > 0.0 && amax.is_finite() { 2f64.powi(amax.log2().round() as i32) } else { 1.0 };
+    let eig = nalgebra::SymmetricEigen::new(sym(&c) / scale);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    order.truncate(count);
+    let values = order.iter().map(|&i| eig.eigenvalues[i] * scale).collect();
+    let y = DMatrix::from_fn(n, count, |r, c| eig.eigenvectors[(r, order[c])]);
+    let v = l.tr_solve_lower_triangular(&y).ok_or_else(|| {
+        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
+    })?;
+    Ok((values, v))
+}
+
+/// Deterministic pseudo-random numbers in [−1, 1) (SplitMix64) for start blocks and for
+/// directions that replace deflated ones; deterministic so runs are reproducible.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    fn block(&mut self, n: usize, cols: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(n, cols, |_, _| self.next())
+    }
+}
+
+/// Columns `from..to` of `v` as an owned matrix.
+fn columns(v: &DMatrix<f64>, from: usize, to: usize) -> DMatrix<f64> {
+    v.columns(from, to - from).into_owned()
+}
+
+/// The M-orthonormal basis of the block Lanczos iteration and its projection.
+struct Basis<'a> {
+    m: &'a Sparse,
+    /// n × capacity; columns `0..len` are M-orthonormal.
+    v: DMatrix<f64>,
+    /// `T = Vᵀ M Op V` over the expanded columns `0..expanded`.
+    t: DMatrix<f64>,
+    len: usize,
+    /// Columns `0..expanded` have had Op applied; `expanded..len` is the frontier block.
+    expanded: usize,
+    rng: Random,
+}
+
+impl Basis<'_> {
+    fn capacity(&self) -> usize {
+        self.v.ncols()
+    }
+
+    /// M-inner products `V[:, from..len]ᵀ (M w)` given `mw = M w`.
+    fn project(&self, from: usize, mw: &DMatrix<f64>) -> DMatrix<f64> {
+        let mut c = DMatrix::zeros(self.len - from, mw.ncols());
+        if self.len > from && mw.nrows() > 0 {
+            faer::linalg::matmul::matmul(
+                linalg::view_mut(&mut c),
+                faer::Accum::Replace,
+                basis_view(&self.v, from, self.len).transpose(),
+                linalg::view(mw),
+                1.0,
+                faer::get_global_parallelism(),
+            );
+        }
+        c
+    }
+
+    /// `w −= V[:, from..len] c`.
+    fn subtract(&self, from: usize, w: &mut DMatrix<f64>, c: &DMatrix<f64>) {
+        if self.len > from {
+            faer::linalg::matmul::matmul(
+                linalg::view_mut(w),
+                faer::Accum::Add,
+                basis_view(&self.v, from, self.len),
+                linalg::view(c),
+                -1.0,
+                faer::get_global_parallelism(),
+            );
+        }
+    }
+
+    /// One classical Gram-Schmidt pass of the columns of `w` against `V[:, from..len]`
+    /// in the M-inner product; returns the coefficients.
+    fn gram_schmidt(&self, from: usize, w: &mut DMatrix<f64>) -> DMatrix<f64> {
+        let c = self.project(from, &linalg::sparse_times(self.m, w));
+        self.subtract(from, w, &c);
+        c
+    }
+
+    /// M-orthogonalise the columns of `w` against the whole basis (block classical
+    /// Gram-Schmidt twice: "twice is enough"); returns the accumulated coefficients
+    /// `Vᵀ M w₀`.
+    fn orthogonalise(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
+        let first = self.gram_schmidt(0, w);
+        first + self.gram_schmidt(0, w)
+    }
+
+    /// Append the columns of `w` (already M-orthogonal to the basis) as a new
+    /// M-orthonormal block, as far as capacity allows. Each column is orthogonalised
+    /// against the block's earlier columns (twice); if that removes much of it, the
+    /// cancellation may have spoiled its orthogonality to the rest of the basis, so it is
+    /// orthogonalised against the whole basis again. A column that (nearly) vanishes — its
+    /// direction is already in the basis (an invariant subspace was found, e.g. one copy
+    /// of a block-diagonal pencil) — is replaced by a random direction, which keeps the
+    /// block full so no eigenspace is starved. `reference[i]` is the M-norm of column i
+    /// before any orthogonalisation.
+    fn append(&mut self, w: DMatrix<f64>, reference: &[f64]) -> Result<(), EigenError> {
+        let n = self.v.nrows();
+        let room = self.capacity().min(n) - self.len;
+        let start = self.len;
+        for i in 0..w.ncols().min(room) {
+            let mut x = w.columns(i, 1).into_owned();
+            let mut reference = reference[i];
+            let mut accepted = false;
+            for attempt in 0..4 {
+                let before = m_norm(self.m, &x)?;
+                let mut after = before;
+                if attempt == 0 {
+                    // In-block passes: cheap, the block is narrow.
+                    for _ in 0..2 {
+                        self.gram_schmidt(start, &mut x);
+                    }
+                    after = m_norm(self.m, &x)?;
+                }
+                // Whole-basis passes until one keeps at least 1/√2 of the vector (Kahan's
+                // criterion: the result is then orthogonal to working precision).
+                if attempt > 0 || after < FRAC_1_SQRT_2 * before {
+                    for _ in 0..3 {
+                        let prev = after;
+                        self.gram_schmidt(0, &mut x);
+                        after = m_norm(self.m, &x)?;
+                        if after >= FRAC_1_SQRT_2 * prev {
+                            break;
+                        }
+                    }
+                }
+                if after > 1e-10 * reference && after > 0.0 {
+                    x /= after;
+                    accepted = true;
+                    break;
+                }
+                x = self.rng.block(n, 1);
+                reference = m_norm(self.m, &x)?;
+            }
+            if !accepted {
+                // The basis spans (numerically) all that is reachable: stop growing.
+                break;
+            }
+            self.v.column_mut(self.len).copy_from(&x.column(0));
+            self.len += 1;
+        }
+        Ok(())
+    }
+}
+
+/// faer view of columns `from..to` of `v`.
+fn basis_view(v: &DMatrix<f64>, from: usize, to: usize) -> faer::MatRef<'_, f64> {
+    let n = v.nrows();
+    faer::MatRef::from_column_major_slice(&v.as_slice()[n * from..n * to], n, to - from)
+}
+
+/// `‖x‖_M = √(xᵀ M x)`; refuses a non-positive value, which proves M is not positive
+/// definite.
+fn m_norm(m: &Sparse, x: &DMatrix<f64>) -> Result<f64, EigenError> {
+    let q = x.dot(&linalg::sparse_times(m, x));
+    if q > 0.0 || (q == 0.0 && x.iter().all(|&e| e == 0.0)) {
+        Ok(q.sqrt())
+    } else {
+        Err(EigenError::MassNotPositiveDefinite(format!("a vector has xᵀMx = {q:e}")))
+    }
+}
+
+/// Ritz pairs checked against the true residual.
+struct Check {
+    /// n × count Ritz vectors, K and M times them, Rayleigh quotients.
+    y: DMatrix<f64>,
+    ky: DMatrix<f64>,
+    my: DMatrix<f64>,
+    /// Lowest pairs (in ascending order) that passed, consecutively from the lowest.
+    converged: usize,
+    worst: f64,
+}
+
+/// The shift-invert block Lanczos iteration (module docs).
+fn block_lanczos(
+    factor: &Cholesky,
+    k: &Sparse,
+    m: &Sparse,
+    count: usize,
+    opts: &EigenOptions,
+) -> Result<Eigenpairs, EigenError> {
+    let n = k.nrows();
+    let sigma = opts.shift;
+    let p = opts.block_size.unwrap_or((count + 8).min(2 * count)).clamp(1, n);
+    let capacity = (count + 6 * p).min(n);
+    // Ritz vectors kept at a restart: the wanted ones plus half a block of the next ones,
+    // which speeds the convergence of the top wanted pairs.
+    let keep = count + p / 2;
+    let k_norm = linalg::norm_1(k);
+    let m_norm_1 = linalg::norm_1(m);
+
+    let mut basis = Basis {
+        m,
+        v: DMatrix::zeros(n, capacity),
+        t: DMatrix::zeros(capacity, capacity),
+        len: 0,
+        expanded: 0,
+        rng: Random(0x7468_6572_6d6f_666c),
+    };
+    let start = basis.rng.block(n, p);
+    let reference = column_m_norms(m, &start);
+    basis.append(start, &reference)?;
+
+    let mut last: Option<Check> = None;
+    for _ in 0..opts.max_iterations {
+        let (e, l) = (basis.expanded, basis.len);
+        if l == e {
+            // Nothing left to expand: the basis spans an invariant subspace and the
+            // Rayleigh-Ritz result cannot improve.
+            break;
+        }
+        // Expand the frontier block F: W = Op F = (K − σM)⁻¹ M F.
+        let f = columns(&basis.v, e, l);
+        let mut w = linalg::sparse_times(m, &f);
+        factor.solve_in_place(&mut w);
+        let reference = column_m_norms(m, &w);
+        let c = basis.orthogonalise(&mut w);
+        // T[0..l, F] = Vᵀ M Op F; by the M-symmetry of Op, T[F, 0..l] is its transpose.
+        for (jj, j) in (e..l).enumerate() {
+            for i in 0..l {
+                basis.t[(i, j)] = c[(i, jj)];
+                basis.t[(j, i)] = c[(i, jj)];
+            }
+        }
+        for a in e..l {
+            for b in a + 1..l {
+                let s = 0.5 * (basis.t[(a, b)] + basis.t[(b, a)]);
+                basis.t[(a, b)] = s;
+                basis.t[(b, a)] = s;
+            }
+        }
+        basis.expanded = l;
+        basis.append(w, &reference)?;
+
+        if basis.expanded < count {
+            continue;
+        }
+        // Rayleigh-Ritz on the expanded space; the largest ν are the wanted pairs.
+        let ne = basis.expanded;
+        let eig = nalgebra::SymmetricEigen::new(basis.t.view((0, 0), (ne, ne)).into_owned());
+        let mut order: Vec<usize> = (0..ne).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
+        let s_wanted = DMatrix::from_fn(ne, count, |r, c| eig.eigenvectors[(r, order[c])]);
+        let check = check_ritz(&basis, &s_wanted, k, m, sigma, opts.tol, k_norm, m_norm_1);
+        if check.converged == count {
+            return finish(check, count);
+        }
+        last = Some(check);
+
+        // Restart when the next expansion would not fit.
+        let frontier = basis.len - basis.expanded;
+        if basis.len + frontier > basis.capacity() && ne > keep.min(ne) {
+            let keep = keep.min(ne);
+            let s_keep = DMatrix::from_fn(ne, keep, |r, c| eig.eigenvectors[(r, order[c])]);
+            let y = mul_basis(&basis.v, ne, &s_keep);
+            let nrows = basis.v.nrows();
+            let data = basis.v.as_mut_slice();
+            // Move the frontier down to follow the kept Ritz vectors, then store them.
+            data.copy_within(ne * nrows..(ne + frontier) * nrows, keep * nrows);
+            data[..keep * nrows].copy_from_slice(y.as_slice());
+            basis.t.fill(0.0);
+            for (c, &i) in order.iter().take(keep).enumerate() {
+                basis.t[(c, c)] = eig.eigenvalues[i];
+            }
+            basis.expanded = keep;
+            basis.len = keep + frontier;
+        }
+    }
+    let (converged, worst) = last.map(|c| (c.converged, c.worst)).unwrap_or((0, f64::INFINITY));
+    Err(EigenError::NotConverged {
+        converged,
+        requested: count,
+        iterations: opts.max_iterations,
+        tol: opts.tol,
+        worst,
+    })
+}
+
+/// M-norms of the columns of `w`.
+fn column_m_norms(m: &Sparse, w: &DMatrix<f64>) -> Vec<f64> {
+    let mw = linalg::sparse_times(m, w);
+    (0..w.ncols()).map(|j| w.column(j).dot(&mw.column(j)).abs().sqrt()).collect()
+}
+
+/// `V[:, 0..cols] · s`.
+fn mul_basis(v: &DMatrix<f64>, cols: usize, s: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut out = DMatrix::zeros(v.nrows(), s.ncols());
+    faer::linalg::matmul::matmul(
+        linalg::view_mut(&mut out),
+        faer::Accum::Replace,
+        basis_view(v, 0, cols),
+        linalg::view(s),
+        1.0,
+        faer::get_global_parallelism(),
+    );
+    out
+}
+
+/// Form the wanted Ritz vectors and test each against the true residual (module docs).
+#[allow(clippy::too_many_arguments)]
+fn check_ritz(
+    basis: &Basis,
+    s: &DMatrix<f64>,
+    k: &Sparse,
+    m: &Sparse,
+    sigma: f64,
+    tol: f64,
+    k_norm: f64,
+    m_norm: f64,
+) -> Check {
+    let y = mul_basis(&basis.v, basis.expanded, s);
+    let ky = linalg::sparse_times(k, &y);
+    let my = linalg::sparse_times(m, &y);
+    let mut passed: Vec<(f64, bool, f64)> = (0..y.ncols())
+        .map(|j| {
+            let (yj, kyj, myj) = (y.column(j), ky.column(j), my.column(j));
+            let theta = yj.dot(&kyj) / yj.dot(&myj);
+            let r = (kyj - myj * theta).norm();
+            let relative = r / ((theta.abs() + sigma.abs()) * myj.norm());
+            let floor = 100.0 * f64::EPSILON * (k_norm + theta.abs() * m_norm) * yj.norm();
+            (theta, relative <= tol || r <= floor, relative)
+        })
+        .collect();
+    passed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let converged = passed.iter().take_while(|c| c.1).count();
+    let worst = passed.iter().filter(|c| !c.1).map(|c| c.2).fold(0.0, f64::max);
+    Check { y, ky, my, converged, worst }
+}
+
+/// Final Rayleigh-Ritz on the converged Ritz vectors: rotates within clusters of
+/// (nearly) equal eigenvalues and makes the vectors exactly M-orthonormal.
+fn finish(check: Check, count: usize) -> Result<Eigenpairs, EigenError> {
+    let a = linalg::mul_tn(&check.y, &check.ky);
+    let b = linalg::mul_tn(&check.y, &check.my);
+    let (values, z) = dense_pencil(&a, &b, count)?;
+    Ok(Eigenpairs { values, vectors: linalg::mul(&check.y, &z) })
+}

@@ -14,6 +14,7 @@
 //! The second moment of the deformed body is then
 //! `Π_ij(p) = i0_ij + i1_ij p + i1_ji p + pᵀ i2_ij p` and `M_pp = Σ_i i2_ii`.
 
+use super::linalg::sparse_times;
 use crate::fe::Sparse;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -71,25 +72,4 @@ impl Invariants {
         }
         Invariants { mass: total, s0, s1, i0, i1, i2 }
     }
-}
-
-/// `a · b` for a sparse `a` and a dense `b`.
-pub(crate) fn sparse_times(a: &Sparse, b: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(a.nrows(), b.ncols());
-    let sym = a.symbolic();
-    let col_ptr = sym.col_ptr();
-    let row_idx = sym.row_idx();
-    let val = a.val();
-    for k in 0..b.ncols() {
-        for j in 0..a.ncols() {
-            let bj = b[(j, k)];
-            if bj == 0.0 {
-                continue;
-            }
-            for e in col_ptr[j]..col_ptr[j + 1] {
-                out[(row_idx[e], k)] += val[e] * bj;
-            }
-        }
-    }
-    out
 }

@@ -11,6 +11,7 @@
 pub mod eigen;
 pub mod file;
 pub mod invariants;
+pub mod linalg;
 
 use crate::scene::{Effects, Material};
 use nalgebra::{DMatrix, DVector};
