@@ -3,7 +3,7 @@
     python3 -m venv venv && venv/bin/pip install gmsh && venv/bin/python make_meshes.py
 
 box_bar_tet10.msh: 0.2 x 0.02 x 0.02 m box bar along x (x from 0 to 0.2, centred on the
-x axis), unstructured 10-node tetrahedra of size 0.01 m. box_bar_hex20.msh: the same bar,
+x axis), unstructured 10-node tetrahedra of size 0.02 m. box_bar_hex20.msh: the same bar,
 transfinite 10 x 1 x 1 hexahedra, second order incomplete (20-node). Physical surfaces end0
 (x = 0), end1 (x = 0.2), lateral (the four sides); physical volume bar.
 """
@@ -35,8 +35,8 @@ def bar(name, hexa):
         gmsh.model.mesh.setTransfiniteVolume(v)
         gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 1)
     else:
-        gmsh.option.setNumber("Mesh.MeshSizeMin", 0.01)
-        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.01)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", 0.02)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.02)
     gmsh.model.mesh.generate(3)
     gmsh.model.mesh.setOrder(2)
     gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
