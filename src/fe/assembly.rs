@@ -192,17 +192,21 @@ pub fn assemble(mesh: &Mesh, material: &Material) -> Result<FeModel, FeError> {
         for (lb, &b) in el.nodes.iter().enumerate() {
             let start = pattern.col_ptr[b];
             let deg = pattern.degree(b);
-            for la in 0..nn {
-                let k = offsets[lb * nn + la];
-                m_val[start + k] += kern.m[(la, lb)];
-                l_val[start + k] += kern.l[(la, lb)];
-                for i in 0..3 {
-                    p_val[3 * (start + k) + i] += beta * kern.p[(3 * la + i, lb)];
+            let offs = &offsets[lb * nn..(lb + 1) * nn];
+            for (la, &k) in offs.iter().enumerate() {
+                m_val[start + k] += kern.m(la, lb);
+                l_val[start + k] += kern.l(la, lb);
+                let p = &mut p_val[3 * (start + k)..3 * (start + k) + 3];
+                for (i, v) in p.iter_mut().enumerate() {
+                    *v += beta * kern.p(la, i, lb);
                 }
-                for j in 0..3 {
-                    let base = 9 * start + 3 * j * deg + 3 * k;
-                    for i in 0..3 {
-                        k_val[base + i] += kern.stiffness(la, i, lb, j, lambda, mu);
+            }
+            for j in 0..3 {
+                let col = &mut k_val[9 * start + 3 * j * deg..9 * start + 3 * (j + 1) * deg];
+                for (la, &k) in offs.iter().enumerate() {
+                    let block = kern.stiffness_column(la, lb, j, lambda, mu);
+                    for (dst, v) in col[3 * k..3 * k + 3].iter_mut().zip(block) {
+                        *dst += v;
                     }
                 }
             }

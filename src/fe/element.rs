@@ -12,13 +12,14 @@
 //! * `p = ∫ g Nᵀ dV` (3N×N) — thermal stress coupling, since `D α (1,1,1,0,0,0)ᵀ` is
 //!   `(3λ + 2μ) α (1,1,1,0,0,0)ᵀ` and `Bᵀ (1,1,1,0,0,0)ᵀ = g`.
 //!
-//! The products are formed as `Gᵀ G` of per-point rows scaled by `√(w det J)`, in buffers
-//! owned by the kernel, so integrating an element allocates nothing.
+//! The products are dots over the quadrature points of per-point values scaled by
+//! `√(w det J)` (symmetric ones computed once per pair), in buffers owned by the kernel,
+//! so integrating an element allocates nothing.
 
 use super::quadrature::solid_rule;
 use super::shape::{eval, natural_nodes, node_count};
 use super::ElementKind;
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// An element whose det J relative to its size cube (times the reference volume) falls
 /// below this is degenerate (a well-shaped element has about 0.05–0.2).
@@ -36,17 +37,14 @@ pub struct Kernel {
     /// too, since a misplaced mid-edge node can invert an element between Gauss points.
     dn_nodes: Vec<[f64; 3]>,
     reference_volume: f64,
-    rows_g: DMatrix<f64>,
-    rows_n: DMatrix<f64>,
-    grad: Vec<[f64; 3]>,
-    /// ∫ N Nᵀ dV.
-    pub m: DMatrix<f64>,
-    /// ∫ ∇N ∇Nᵀ dV.
-    pub l: DMatrix<f64>,
-    /// ∫ g gᵀ dV.
-    pub s: DMatrix<f64>,
-    /// ∫ g Nᵀ dV.
-    pub p: DMatrix<f64>,
+    /// √(w det J) ∂_i N_a at index (3a + i)·nq + q, and √(w det J) N_a at a·nq + q.
+    gt: Vec<f64>,
+    nt: Vec<f64>,
+    /// ∫ N Nᵀ dV, ∫ ∇N ∇Nᵀ dV (N×N), ∫ g gᵀ dV (3N×3N), ∫ g Nᵀ dV (3N×N), row-major.
+    m: Vec<f64>,
+    l: Vec<f64>,
+    s: Vec<f64>,
+    p: Vec<f64>,
     /// ∫ dV.
     pub volume: f64,
 }
@@ -77,13 +75,12 @@ impl Kernel {
             n_q,
             dn_q,
             dn_nodes,
-            rows_g: DMatrix::zeros(nq, 3 * nn),
-            rows_n: DMatrix::zeros(nq, nn),
-            grad: vec![[0.0; 3]; nn],
-            m: DMatrix::zeros(nn, nn),
-            l: DMatrix::zeros(nn, nn),
-            s: DMatrix::zeros(3 * nn, 3 * nn),
-            p: DMatrix::zeros(3 * nn, nn),
+            gt: vec![0.0; 3 * nn * nq],
+            nt: vec![0.0; nn * nq],
+            m: vec![0.0; nn * nn],
+            l: vec![0.0; nn * nn],
+            s: vec![0.0; 9 * nn * nn],
+            p: vec![0.0; 3 * nn * nn],
             volume: 0.0,
         }
     }
@@ -123,6 +120,8 @@ impl Kernel {
     /// (which [`Kernel::check`] has accepted).
     pub fn integrate(&mut self, x: &[[f64; 3]]) {
         let nn = self.nn;
+        let nq = self.weights.len();
+        let n3 = 3 * nn;
         self.volume = 0.0;
         for (q, &w) in self.weights.iter().enumerate() {
             let dn = &self.dn_q[q * nn..(q + 1) * nn];
@@ -135,29 +134,67 @@ impl Kernel {
             let r = dv.sqrt();
             for a in 0..nn {
                 let g = jit * Vector3::from(dn[a]);
-                self.grad[a] = [g[0], g[1], g[2]];
                 for i in 0..3 {
-                    self.rows_g[(q, 3 * a + i)] = r * g[i];
+                    self.gt[(3 * a + i) * nq + q] = r * g[i];
                 }
-                self.rows_n[(q, a)] = r * self.n_q[q * nn + a];
+                self.nt[a * nq + q] = r * self.n_q[q * nn + a];
             }
         }
-        self.m.gemm_tr(1.0, &self.rows_n, &self.rows_n, 0.0);
-        self.s.gemm_tr(1.0, &self.rows_g, &self.rows_g, 0.0);
-        self.p.gemm_tr(1.0, &self.rows_g, &self.rows_n, 0.0);
-        for b in 0..nn {
-            for a in 0..nn {
-                self.l[(a, b)] = (0..3).map(|i| self.s[(3 * a + i, 3 * b + i)]).sum();
+        // Products over the quadrature points: contiguous dots of length nq.
+        let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        for r in 0..n3 {
+            let gr = &self.gt[r * nq..(r + 1) * nq];
+            for c in r..n3 {
+                let v = dot(gr, &self.gt[c * nq..(c + 1) * nq]);
+                self.s[r * n3 + c] = v;
+                self.s[c * n3 + r] = v;
+            }
+            for b in 0..nn {
+                self.p[r * nn + b] = dot(gr, &self.nt[b * nq..(b + 1) * nq]);
+            }
+        }
+        for a in 0..nn {
+            for b in a..nn {
+                let v = dot(&self.nt[a * nq..(a + 1) * nq], &self.nt[b * nq..(b + 1) * nq]);
+                self.m[a * nn + b] = v;
+                self.m[b * nn + a] = v;
+                let l: f64 = (0..3).map(|i| self.s[(3 * a + i) * n3 + 3 * b + i]).sum();
+                self.l[a * nn + b] = l;
+                self.l[b * nn + a] = l;
             }
         }
     }
 
-    /// Stiffness entry K(3a+i, 3b+j) from the last [`Kernel::integrate`], for Lamé
-    /// parameters λ, μ.
+    /// ∫ N_a N_b dV from the last [`Kernel::integrate`].
     #[inline]
-    pub fn stiffness(&self, a: usize, i: usize, b: usize, j: usize, lambda: f64, mu: f64) -> f64 {
-        let diag = if i == j { mu * self.l[(a, b)] } else { 0.0 };
-        lambda * self.s[(3 * a + i, 3 * b + j)] + mu * self.s[(3 * a + j, 3 * b + i)] + diag
+    pub fn m(&self, a: usize, b: usize) -> f64 {
+        self.m[a * self.nn + b]
+    }
+
+    /// ∫ ∇N_a·∇N_b dV.
+    #[inline]
+    pub fn l(&self, a: usize, b: usize) -> f64 {
+        self.l[a * self.nn + b]
+    }
+
+    /// ∫ ∂_i N_a N_b dV.
+    #[inline]
+    pub fn p(&self, a: usize, i: usize, b: usize) -> f64 {
+        self.p[(3 * a + i) * self.nn + b]
+    }
+
+    /// Stiffness entries K(3a+i, 3b+j), i = 0..3, from the last [`Kernel::integrate`], for
+    /// Lamé parameters λ, μ.
+    #[inline]
+    pub fn stiffness_column(&self, a: usize, b: usize, j: usize, lambda: f64, mu: f64) -> [f64; 3] {
+        let n3 = 3 * self.nn;
+        let row_j = &self.s[(3 * a + j) * n3 + 3 * b..(3 * a + j) * n3 + 3 * b + 3];
+        let diag = mu * self.l(a, b);
+        let mut out = [0.0; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = lambda * self.s[(3 * a + i) * n3 + 3 * b + j] + mu * row_j[i] + if i == j { diag } else { 0.0 };
+        }
+        out
     }
 }
 
