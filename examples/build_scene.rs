@@ -34,7 +34,9 @@ fn main() {
                     temperature: Signal::Table { time: vec![0.0, 0.1], value: vec![293.15, 693.15] },
                 },
                 nodal: false,
-            }],
+            },
+            air("air_left", 0.0, 0.12),
+            air("air_right", 0.18, 0.30)],
             frame: FrameSpec::Chord,
             rigid: false,
         },
@@ -62,4 +64,17 @@ fn main() {
         scene.name,
         on.join(", ")
     );
+}
+
+/// Forced convection (h = 50 W/(m² K)) to 293.15 K air on the side surface between x0 and x1.
+fn air(name: &str, x0: f64, x1: f64) -> PatchSpec {
+    PatchSpec {
+        name: name.into(),
+        faces: FaceSelection {
+            set: "lateral".into(),
+            within: Some(BoxRegion { min: [x0, -1.0, -1.0], max: [x1, 1.0, 1.0] }),
+        },
+        load: PatchLoad::Convection { film_coefficient: 50.0, ambient: Signal::Constant(293.15) },
+        nodal: false,
+    }
 }

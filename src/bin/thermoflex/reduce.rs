@@ -31,7 +31,24 @@ pub fn run(args: Args) -> Result<(), String> {
     let save_s = t0.elapsed().as_secs_f64();
     let bytes = std::fs::metadata(&body_path).map(|m| m.len()).unwrap_or(0);
 
-    let effects = scene_effects(&body.effects);
+    let effects = thermoflex::scene::Effects::report(&scene);
+    let n_states_t = body.n_t - body.n_t_inputs;
+    // Coordinates each effect adds to the reduced model.
+    let adds = |e: thermoflex::scene::Effect| -> String {
+        use thermoflex::scene::Effect::*;
+        match e {
+            Elasticity => format!("{} structural coordinates p_f", body.n_f),
+            HeatConduction => format!("{n_states_t} thermal states, {} thermal inputs", body.n_t_inputs),
+            ThermalExpansion => format!("{} thermally induced deformation columns B_fT", body.n_t),
+            _ => "no coordinates".to_string(),
+        }
+    };
+    let effects_json: serde_json::Map<String, serde_json::Value> = effects
+        .iter()
+        .map(|s| {
+            (s.effect.name().to_string(), json!({ "on": s.on, "why": s.reason, "adds": if s.on { adds(s.effect) } else { "nothing".into() } }))
+        })
+        .collect();
     let n_free_patch = body.n_t - body.n_t_modes - body.n_t_inputs;
     let json = json!({
         "scene": scene.name,
@@ -41,7 +58,7 @@ pub fn run(args: Args) -> Result<(), String> {
             "structural_dofs": report.structural_dofs,
             "thermal_dofs": report.thermal_dofs,
         },
-        "effects": effects,
+        "effects": effects_json,
         "coordinates": {
             "p_f": body.n_f,
             "p_f_modal": body.n_f_modes,
@@ -66,7 +83,10 @@ pub fn run(args: Args) -> Result<(), String> {
 
     println!("thermoflex reduce: {}", scene.name);
     println!("  FE model      {} nodes, {} elements, {} structural + {} thermal dofs", report.nodes, report.elements, report.structural_dofs, report.thermal_dofs);
-    println!("  effects       {}", effects.iter().map(|(n, on)| format!("{n}={}", if *on { "on" } else { "off" })).collect::<Vec<_>>().join(", "));
+    println!("  effects");
+    for s in &effects {
+        println!("    {s}");
+    }
     println!("  coordinates   p_f: {} ({} modal + {} interface), p_T: {} ({} modal + {} free patch + {} prescribed inputs)", body.n_f, body.n_f_modes, body.n_f - body.n_f_modes, body.n_t, body.n_t_modes, n_free_patch, body.n_t_inputs);
     println!("  mass          {:.6} kg", body.invariants.mass);
     if !body.frequencies_hz.is_empty() {
@@ -81,16 +101,4 @@ pub fn run(args: Args) -> Result<(), String> {
     println!("  total                                  {:>8.3} s", report.total_seconds);
     println!("  wrote {} ({} bytes) and {}", body_path.display(), bytes, report_path.display());
     Ok(())
-}
-
-fn scene_effects(e: &thermoflex::scene::Effects) -> Vec<(&'static str, bool)> {
-    vec![
-        ("elasticity", e.elasticity),
-        ("heat_conduction", e.heat_conduction),
-        ("thermal_expansion", e.thermal_expansion),
-        ("thermal_inertia_coupling", e.thermal_inertia_coupling),
-        ("thermoelastic_heating", e.thermoelastic_heating),
-        ("structural_damping", e.structural_damping),
-        ("gravity", e.gravity),
-    ]
 }
