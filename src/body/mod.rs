@@ -1,5 +1,7 @@
 //! Bodies of a mechanism: the FFRF flexible body (seed eq. 3) and the rigid body, behind one
-//! trait, [`Body`], that the monolithic solver and the FMI model core both drive.
+//! trait, [`Body`], that the monolithic solver and the FMI model core both drive; the
+//! reduced heat equation of a body ([`ThermalModel`]); and [`FreeBody`], one flexible body
+//! with interface loads as a first-order system (the FMI model core).
 //!
 //! Conventions (see docs/theory.md):
 //! * configuration: reference position `R` (global), orientation `θ` as a unit quaternion
@@ -10,9 +12,15 @@
 //! * equations of motion `M(q) v̇ = h(q, v) + Σ Jᵀ λ`, where `h` collects the quadratic
 //!   velocity vector, elastic, damping and thermal-stress forces and gravity.
 
+mod flexible;
+mod free;
 mod rigid;
+mod thermal;
 
+pub use flexible::{BodyError, FlexibleBody, Workspace};
+pub use free::{FreeBody, FreeInputs, StateLayout};
 pub use rigid::RigidBody;
+pub use thermal::{ThermalInputs, ThermalModel};
 
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 

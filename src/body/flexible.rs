@@ -1,0 +1,676 @@
+//! The FFRF flexible body (seed eq. 3, weakly coupled form of DESIGN section 6): mass
+//! matrix, quadratic velocity vector, elastic, thermal-stress, damping and gravity forces,
+//! and the interface markers, all evaluated from the inertia invariants at a cost of O(n²)
+//! in the number of reduced coordinates and nothing per FE node.
+//!
+//! Symbols follow docs/theory.md, section "FFRF body". Body-frame position of node `a`:
+//! `u_a = x̄_a + Φ_f,a p_f + Φ_T,a p_T`; `p_T` is not a mechanical coordinate (it comes from
+//! the heat equation, see [`super::ThermalModel`]) and its rate is neglected in the
+//! kinematics.
+
+use super::{Body, Config, Marker};
+use crate::reduction::{FieldRows, PointRows, ReducedBody};
+use crate::scene::Effects;
+use nalgebra::{DMatrix, DVector, DVectorView, Matrix3, Rotation3, Vector3};
+
+/// Why a body model could not be built or evaluated.
+#[derive(Debug, thiserror::Error)]
+pub enum BodyError {
+    /// The reduced body is internally inconsistent (dimensions, indices).
+    #[error("reduced body `{body}`: {message}")]
+    Inconsistent { body: String, message: String },
+    /// An input vector has the wrong length or a non-finite value.
+    #[error("{what}: {message}")]
+    Input { what: String, message: String },
+    /// A matrix that must be positive definite (or invertible) is not.
+    #[error("{what} is singular or not positive definite")]
+    Singular { what: String },
+}
+
+/// The rows of one structural interface, split by coordinate group.
+#[derive(Clone, Debug)]
+struct Interface {
+    /// Undeformed master position x̄_k (body frame).
+    x: Vector3<f64>,
+    /// Translation rows over p_f (3 × n_f) and over p_T (3 × n_t, or 3 × 0 when thermal
+    /// expansion is off).
+    t_f: DMatrix<f64>,
+    t_t: DMatrix<f64>,
+    /// Small-rotation rows over p_f and p_T.
+    r_f: DMatrix<f64>,
+    r_t: DMatrix<f64>,
+}
+
+/// Scratch buffers for one evaluation, so that repeated evaluations do not allocate.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// Inertia coordinates p_i = (p_f, p_T if thermal inertia coupling).
+    p: DVector<f64>,
+    /// Stacked E_ij = i2_ij p_i (9 n_i).
+    e: DVector<f64>,
+    /// C_ij = Σ_ab m_ab u_a,i Φ_f,b,j over the structural columns: row 3i+j (9 × n_f).
+    c: DMatrix<f64>,
+}
+
+/// Deformation-dependent inertia quantities at one configuration.
+struct Inertia {
+    /// First moment s = Σ_ab m_ab u_b.
+    s: Vector3<f64>,
+    /// Second moment Π_ij = Σ_ab m_ab u_a,i u_b,j.
+    pi: Matrix3<f64>,
+}
+
+/// A reduced thermomechanical flexible body in the floating frame of reference.
+#[derive(Clone, Debug)]
+pub struct FlexibleBody {
+    name: String,
+    effects: Effects,
+    /// Structural coordinates used (0 when elasticity is off).
+    n_f: usize,
+    /// Thermal coordinates accepted in `Config::p_t` (0 when heat conduction is off).
+    n_t: usize,
+    /// p_T enters the displacement (thermal expansion on).
+    disp_t: bool,
+    /// Inertia coordinates n_i = n_f + (n_t if inertia_t).
+    n_i: usize,
+    mass: f64,
+    s0: Vector3<f64>,
+    /// 3 × n_i.
+    s1: DMatrix<f64>,
+    i0: Matrix3<f64>,
+    /// 9 × n_i: row 3i+j is i1_ij.
+    i1: DMatrix<f64>,
+    /// 9 n_i × n_i: block row 3i+j is i2_ij.
+    i2: DMatrix<f64>,
+    /// Constant M_ff = Φ_fᵀ M Φ_f.
+    m_ff: DMatrix<f64>,
+    /// Gyroscopic matrices Γ_k = Σ_ij ε_kij i2_ij over the structural block (skew).
+    gyro: [DMatrix<f64>; 3],
+    k_ff: DMatrix<f64>,
+    /// None when structural damping is off.
+    d_ff: Option<DMatrix<f64>>,
+    /// None when thermal expansion is off.
+    k_ft: Option<DMatrix<f64>>,
+    interfaces: Vec<Interface>,
+    /// rb.n_f: where the thermal columns start in the probe and field rows.
+    n_f_rb: usize,
+    probe: PointRows,
+    field: FieldRows,
+    t_ref: f64,
+}
+
+/// Components (j, l) with ε_ijl = +1 for each i: the cross-product pattern.
+const EPS: [(usize, usize); 3] = [(1, 2), (2, 0), (0, 1)];
+
+impl FlexibleBody {
+    /// Build the body from a reduced body, honouring its effects.
+    ///
+    /// # Panics
+    /// When the reduced body is inconsistent (use [`FlexibleBody::try_new`] for data that
+    /// has not been validated).
+    pub fn new(rb: &ReducedBody) -> FlexibleBody {
+        match Self::try_new(rb) {
+            Ok(b) => b,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Build the body, checking the reduced body's dimensions.
+    pub fn try_new(rb: &ReducedBody) -> Result<FlexibleBody, BodyError> {
+        let bad = |message: String| BodyError::Inconsistent { body: rb.name.clone(), message };
+        let inv = &rb.invariants;
+        let n_p = rb.n_f + rb.n_t;
+        if inv.n_p() != n_p || inv.i1.len() != 9 || inv.i2.len() != 9 {
+            return Err(bad(format!(
+                "invariants have {} columns (and {} i1, {} i2 entries), expected n_f + n_t = {} (and 9, 9)",
+                inv.n_p(),
+                inv.i1.len(),
+                inv.i2.len(),
+                n_p
+            )));
+        }
+        for (k, (a, b)) in inv.i1.iter().zip(&inv.i2).enumerate() {
+            if a.len() != n_p || b.nrows() != n_p || b.ncols() != n_p {
+                return Err(bad(format!("invariant i1/i2 entry {k} is not over {n_p} coordinates")));
+            }
+        }
+        let dims = [
+            ("k_ff", &rb.k_ff, rb.n_f, rb.n_f),
+            ("d_ff", &rb.d_ff, rb.n_f, rb.n_f),
+            ("k_ft", &rb.k_ft, rb.n_f, rb.n_t),
+        ];
+        let ef = rb.effects;
+        let n_f = if ef.elasticity { rb.n_f } else { 0 };
+        let n_t = if ef.heat_conduction { rb.n_t } else { 0 };
+        for (what, m, r, c) in dims {
+            // Only the blocks that are used must have the right shape.
+            let used = match what {
+                "k_ff" => n_f > 0,
+                "d_ff" => n_f > 0 && ef.structural_damping,
+                _ => n_f > 0 && n_t > 0 && ef.thermal_expansion,
+            };
+            if used && (m.nrows() != r || m.ncols() != c) {
+                return Err(bad(format!("{what} is {}×{}, expected {r}×{c}", m.nrows(), m.ncols())));
+            }
+        }
+        let disp_t = ef.thermal_expansion && n_t > 0;
+        let inertia_t = disp_t && ef.thermal_inertia_coupling;
+        // Column selections into Φ = [B_ff B_fT]: structural, thermal, inertia.
+        let cols_f: Vec<usize> = (0..n_f).collect();
+        let cols_t: Vec<usize> = if disp_t { (rb.n_f..rb.n_f + n_t).collect() } else { Vec::new() };
+        let mut cols_i = cols_f.clone();
+        if inertia_t {
+            cols_i.extend_from_slice(&cols_t);
+        }
+        let n_i = cols_i.len();
+
+        let s1 = inv.s1.select_columns(&cols_i);
+        let i1 = DMatrix::from_fn(9, n_i, |ij, k| inv.i1[ij][cols_i[k]]);
+        let mut i2 = DMatrix::zeros(9 * n_i, n_i);
+        for ij in 0..9 {
+            let sub = inv.i2[ij].select_rows(&cols_i).select_columns(&cols_i);
+            i2.view_mut((ij * n_i, 0), (n_i, n_i)).copy_from(&sub);
+        }
+        let ff = |ij: usize| i2.view((ij * n_i, 0), (n_f, n_f)).into_owned();
+        let m_ff = ff(0) + ff(4) + ff(8);
+        let gyro = [0, 1, 2].map(|k| {
+            let (j, l) = EPS[k];
+            ff(3 * j + l) - ff(3 * l + j)
+        });
+
+        let mut interfaces = Vec::with_capacity(rb.interfaces.len());
+        for (k, it) in rb.interfaces.iter().enumerate() {
+            if it.translation.shape() != (3, n_p) || it.rotation.shape() != (3, n_p) {
+                return Err(bad(format!("interface {k} (`{}`) rows are not 3 × {n_p}", it.name)));
+            }
+            interfaces.push(Interface {
+                x: Vector3::from(it.position),
+                t_f: it.translation.select_columns(&cols_f),
+                t_t: it.translation.select_columns(&cols_t),
+                r_f: it.rotation.select_columns(&cols_f),
+                r_t: it.rotation.select_columns(&cols_t),
+            });
+        }
+        if rb.probe.translation.shape() != (3, n_p) {
+            return Err(bad(format!("probe rows are not 3 × {n_p}")));
+        }
+        let nn = rb.field.nodes.len();
+        if rb.field.displacement.shape() != (3 * nn, n_p)
+            || rb.field.temperature.shape() != (nn, rb.n_t)
+            || rb.field.mean_temperature.len() != rb.n_t
+        {
+            return Err(bad(format!("field rows do not match {nn} nodes and {n_p} coordinates")));
+        }
+
+        Ok(FlexibleBody {
+            name: rb.name.clone(),
+            effects: ef,
+            n_f,
+            n_t,
+            disp_t,
+            n_i,
+            mass: inv.mass,
+            s0: inv.s0,
+            s1,
+            i0: inv.i0,
+            i1,
+            i2,
+            m_ff,
+            gyro,
+            k_ff: rb.k_ff.view((0, 0), (n_f, n_f)).into_owned(),
+            d_ff: (ef.structural_damping && n_f > 0).then(|| rb.d_ff.clone()),
+            k_ft: (disp_t && n_f > 0).then(|| rb.k_ft.clone()),
+            interfaces,
+            n_f_rb: rb.n_f,
+            probe: rb.probe.clone(),
+            field: rb.field.clone(),
+            t_ref: rb.material.reference_temperature,
+        })
+    }
+
+    /// The body's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The effects the body runs with.
+    pub fn effects(&self) -> Effects {
+        self.effects
+    }
+
+    /// Number of thermal coordinates expected in `Config::p_t` (0 when heat conduction is
+    /// off). An empty `p_t` is read as all zeros.
+    pub fn n_t(&self) -> usize {
+        self.n_t
+    }
+
+    /// Scratch buffers for [`FlexibleBody::evaluate_into`].
+    pub fn workspace(&self) -> Workspace {
+        Workspace {
+            p: DVector::zeros(self.n_i),
+            e: DVector::zeros(9 * self.n_i),
+            c: DMatrix::zeros(9, self.n_f),
+        }
+    }
+
+    /// p_T as given, or zero when the configuration carries none.
+    fn p_t_at(p_t: &[f64], k: usize) -> f64 {
+        p_t.get(k).copied().unwrap_or(0.0)
+    }
+
+    /// Fill the inertia coordinates, E_ij and C_ij; return s and Π.
+    fn inertia(&self, p_f: &[f64], p_t: &[f64], ws: &mut Workspace) -> Inertia {
+        let (n_f, n_i) = (self.n_f, self.n_i);
+        for k in 0..n_f {
+            ws.p[k] = p_f[k];
+        }
+        for k in n_f..n_i {
+            ws.p[k] = Self::p_t_at(p_t, k - n_f);
+        }
+        ws.e.gemv(1.0, &self.i2, &ws.p, 0.0);
+        let s = self.s0 + &self.s1 * &ws.p;
+        let i1p = &self.i1 * &ws.p;
+        let mut pi = self.i0;
+        for i in 0..3 {
+            for j in 0..3 {
+                let ij = 3 * i + j;
+                let quad = ws.p.dot(&ws.e.rows(ij * n_i, n_i));
+                pi[(i, j)] += i1p[ij] + i1p[3 * j + i] + quad;
+                // C_ij (structural columns) = i1_ij + E_ji.
+                let ji = 3 * j + i;
+                for k in 0..n_f {
+                    ws.c[(ij, k)] = self.i1[(ij, k)] + ws.e[ji * n_i + k];
+                }
+            }
+        }
+        // Π is symmetric in exact arithmetic; remove round-off asymmetry.
+        let pi = 0.5 * (pi + pi.transpose());
+        Inertia { s, pi }
+    }
+
+    /// First moment s(p) = Σ_ab m_ab u_b (body axes, kg m), from the invariants.
+    pub fn first_moment(&self, p_f: &[f64], p_t: &[f64]) -> Vector3<f64> {
+        self.inertia(p_f, p_t, &mut self.workspace()).s
+    }
+
+    /// Second moment Π(p) = Σ_ab m_ab u_a u_bᵀ (body axes, kg m²), from the invariants;
+    /// the inertia tensor about the frame origin is tr(Π) I − Π.
+    pub fn second_moment(&self, p_f: &[f64], p_t: &[f64]) -> Matrix3<f64> {
+        self.inertia(p_f, p_t, &mut self.workspace()).pi
+    }
+
+    /// Mass matrix and generalized forces in one pass, into preallocated outputs
+    /// (`m`: n_vel × n_vel, `h`: n_vel), without allocating.
+    pub fn evaluate_into(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        ws: &mut Workspace,
+        m: &mut DMatrix<f64>,
+        h: &mut DVector<f64>,
+    ) {
+        let inr = self.inertia(c.p_f, c.p_t, ws);
+        let a = c.rot.to_rotation_matrix().into_inner();
+        self.fill_mass(&a, &inr, ws, m);
+        self.fill_forces(c, g, &a, &inr, ws, h);
+    }
+
+    fn fill_mass(&self, a: &Matrix3<f64>, inr: &Inertia, ws: &Workspace, m: &mut DMatrix<f64>) {
+        let n_f = self.n_f;
+        let m_rw = -a * inr.s.cross_matrix();
+        let j = inr.pi.trace() * Matrix3::identity() - inr.pi;
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(self.mass * Matrix3::identity()));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&m_rw);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&m_rw.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&j);
+        for k in 0..n_f {
+            // M_Rf = A S̄_f, M_ωf row i = ε_ijl C_jl.
+            let sk = Vector3::new(self.s1[(0, k)], self.s1[(1, k)], self.s1[(2, k)]);
+            let mrf = a * sk;
+            let mwf = Vector3::from_fn(|i, _| {
+                let (jj, ll) = EPS[i];
+                ws.c[(3 * jj + ll, k)] - ws.c[(3 * ll + jj, k)]
+            });
+            for i in 0..3 {
+                m[(i, 6 + k)] = mrf[i];
+                m[(6 + k, i)] = mrf[i];
+                m[(3 + i, 6 + k)] = mwf[i];
+                m[(6 + k, 3 + i)] = mwf[i];
+            }
+        }
+        m.view_mut((6, 6), (n_f, n_f)).copy_from(&self.m_ff);
+    }
+
+    fn fill_forces(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        a: &Matrix3<f64>,
+        inr: &Inertia,
+        ws: &mut Workspace,
+        h: &mut DVector<f64>,
+    ) {
+        let n_f = self.n_f;
+        let w = c.omega;
+        let s = inr.s;
+        let j = inr.pi.trace() * Matrix3::identity() - inr.pi;
+        // Body-frame gravity.
+        let gb = a.transpose() * g;
+        // S̄_f ṗ_f and G_jl = C_jl ṗ_f.
+        let mut sfd = Vector3::zeros();
+        let mut gm = Matrix3::zeros();
+        for k in 0..n_f {
+            let pd = c.p_f_dot[k];
+            for i in 0..3 {
+                sfd[i] += self.s1[(i, k)] * pd;
+            }
+            for jj in 0..3 {
+                for ll in 0..3 {
+                    gm[(jj, ll)] += ws.c[(3 * jj + ll, k)] * pd;
+                }
+            }
+        }
+        let h_r = -a * (w.cross(&w.cross(&s)) + 2.0 * w.cross(&sfd)) + self.mass * g;
+        let h_w = -w.cross(&(j * w)) - 2.0 * (w * gm.trace() - gm.transpose() * w) + s.cross(&gb);
+        h.fixed_rows_mut::<3>(0).copy_from(&h_r);
+        h.fixed_rows_mut::<3>(3).copy_from(&h_w);
+        if n_f == 0 {
+            return;
+        }
+        // W = ω̃ω̃ = ωωᵀ − |ω|² I.
+        let wm = w * w.transpose() - w.norm_squared() * Matrix3::identity();
+        let mut hf = h.rows_mut(6, n_f);
+        hf.fill(0.0);
+        for ij in 0..9 {
+            let wij = wm[(ij / 3, ij % 3)];
+            if wij != 0.0 {
+                hf.axpy(-wij, &ws.c.row(ij).transpose(), 1.0);
+            }
+        }
+        let pfd = DVectorView::from_slice(c.p_f_dot, n_f);
+        let pf = DVectorView::from_slice(c.p_f, n_f);
+        for k in 0..3 {
+            hf.gemv(2.0 * w[k], &self.gyro[k], &pfd, 1.0);
+        }
+        for k in 0..n_f {
+            let sk = Vector3::new(self.s1[(0, k)], self.s1[(1, k)], self.s1[(2, k)]);
+            hf[k] += sk.dot(&gb);
+        }
+        hf.gemv(-1.0, &self.k_ff, &pf, 1.0);
+        if let Some(d) = &self.d_ff {
+            hf.gemv(-1.0, d, &pfd, 1.0);
+        }
+        if let Some(kft) = &self.k_ft {
+            if !c.p_t.is_empty() {
+                hf.gemv(-1.0, kft, &DVectorView::from_slice(c.p_t, self.n_t), 1.0);
+            }
+        }
+    }
+
+    /// Body-frame position and small rotation of interface `k` (deformed).
+    fn interface_deformed(&self, k: usize, p_f: &[f64], p_t: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+        let it = &self.interfaces[k];
+        // t_t / r_t have no columns when thermal expansion is off.
+        let u = it.x + rows_times(&it.t_f, p_f) + rows_times(&it.t_t, p_t);
+        let th = rows_times(&it.r_f, p_f) + rows_times(&it.r_t, p_t);
+        (u, th)
+    }
+
+    /// Generalized force (over v) of a force and a moment, both global, applied at the
+    /// master of interface `k`: `jac_vᵀ F + jac_wᵀ M`.
+    pub fn interface_load(
+        &self,
+        k: usize,
+        c: &Config,
+        force_global: Vector3<f64>,
+        moment_global: Vector3<f64>,
+    ) -> DVector<f64> {
+        let mk = self.marker(k, c);
+        mk.jac_v.transpose() * force_global + mk.jac_w.transpose() * moment_global
+    }
+
+    /// Body-frame displacement of a point with rows `rows` (3 × n_p over (p_f, p_T)).
+    fn point_displacement(&self, rows: &DMatrix<f64>, p_f: &[f64], p_t: &[f64]) -> Vector3<f64> {
+        let mut d = rows_times(&rows.columns(0, self.n_f).into_owned(), p_f);
+        if self.disp_t {
+            d += rows_times(&rows.columns(self.n_f_rb, self.n_t).into_owned(), p_t);
+        }
+        d
+    }
+
+    /// Mid-span deflection: the probe's displacement relative to the chord through the
+    /// first two interface masters (linear interpolation of their displacements at the
+    /// probe's undeformed position along the chord), body y and z, m. Zero when the body
+    /// has fewer than two interfaces.
+    pub fn midspan_deflection(&self, c: &Config) -> [f64; 2] {
+        if self.interfaces.len() < 2 {
+            return [0.0; 2];
+        }
+        let (x0, x1) = (self.interfaces[0].x, self.interfaces[1].x);
+        let (u0, _) = self.interface_deformed(0, c.p_f, c.p_t);
+        let (u1, _) = self.interface_deformed(1, c.p_f, c.p_t);
+        let xp = Vector3::from(self.probe.position);
+        let chord = x1 - x0;
+        let xi = (xp - x0).dot(&chord) / chord.norm_squared();
+        let dp = self.point_displacement(&self.probe.translation, c.p_f, c.p_t);
+        let d = dp - ((1.0 - xi) * (u0 - x0) + xi * (u1 - x1));
+        [d[1], d[2]]
+    }
+
+    /// Change of the distance between the first two interface masters, m (0 with fewer
+    /// than two interfaces).
+    pub fn elongation(&self, c: &Config) -> f64 {
+        if self.interfaces.len() < 2 {
+            return 0.0;
+        }
+        let (u0, _) = self.interface_deformed(0, c.p_f, c.p_t);
+        let (u1, _) = self.interface_deformed(1, c.p_f, c.p_t);
+        (u1 - u0).norm() - (self.interfaces[1].x - self.interfaces[0].x).norm()
+    }
+
+    /// Global positions of all FE nodes (from the field rows; O(N), for pictures).
+    pub fn nodal_positions(&self, c: &Config) -> Vec<[f64; 3]> {
+        let a = c.rot.to_rotation_matrix().into_inner();
+        let n_f_rb = self.n_f_rb;
+        let mut p = DVector::zeros(self.field.displacement.ncols());
+        for k in 0..self.n_f {
+            p[k] = c.p_f[k];
+        }
+        if self.disp_t {
+            for k in 0..self.n_t {
+                p[n_f_rb + k] = Self::p_t_at(c.p_t, k);
+            }
+        }
+        let d = &self.field.displacement * p;
+        self.field
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                let u = Vector3::from(*x) + Vector3::new(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+                (c.r + a * u).into()
+            })
+            .collect()
+    }
+
+    /// Absolute nodal temperatures T_ref + B_TT,a p_T, K (T_ref everywhere when heat
+    /// conduction is off or `p_t` is empty).
+    pub fn nodal_temperatures(&self, p_t: &[f64]) -> Vec<f64> {
+        let nn = self.field.nodes.len();
+        if self.n_t == 0 || p_t.is_empty() {
+            return vec![self.t_ref; nn];
+        }
+        let rise = &self.field.temperature * DVector::from_column_slice(&p_t[..self.n_t]);
+        rise.iter().map(|r| self.t_ref + r).collect()
+    }
+
+    /// (maximum nodal temperature, capacity-weighted mean temperature), K.
+    pub fn temperature_summary(&self, p_t: &[f64]) -> (f64, f64) {
+        if self.n_t == 0 || p_t.is_empty() {
+            return (self.t_ref, self.t_ref);
+        }
+        let t = self.nodal_temperatures(p_t);
+        let t_max = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mean = self.t_ref + self.field.mean_temperature.as_slice()[..self.n_t]
+            .iter()
+            .zip(p_t)
+            .map(|(a, b)| a * b)
+            .sum::<f64>();
+        (t_max, mean)
+    }
+
+    /// Kinetic energy ½ vᵀ M v, J.
+    pub fn kinetic_energy(&self, c: &Config) -> f64 {
+        let v = velocity_vector(c);
+        0.5 * v.dot(&(self.mass_matrix(c) * &v))
+    }
+
+    /// Elastic and thermal-stress potential ½ p_fᵀ K̄_ff p_f + p_fᵀ K̄_fT p_T, J: with p_T
+    /// held fixed its gradient is minus the structural forces.
+    pub fn potential_energy(&self, c: &Config) -> f64 {
+        if self.n_f == 0 {
+            return 0.0;
+        }
+        let pf = DVector::from_column_slice(c.p_f);
+        let mut e = 0.5 * pf.dot(&(&self.k_ff * &pf));
+        if let (Some(kft), false) = (&self.k_ft, c.p_t.is_empty()) {
+            e += pf.dot(&(kft * DVector::from_column_slice(c.p_t)));
+        }
+        e
+    }
+
+    /// Linear momentum (global) and angular momentum about the global origin (global).
+    pub fn momentum(&self, c: &Config) -> (Vector3<f64>, Vector3<f64>) {
+        let mv = self.mass_matrix(c) * velocity_vector(c);
+        let a = c.rot.to_rotation_matrix().into_inner();
+        let l = Vector3::new(mv[0], mv[1], mv[2]);
+        // The ω̄ rows of M v are the body-frame angular momentum about R.
+        let h_r = Vector3::new(mv[3], mv[4], mv[5]);
+        (l, c.r.cross(&l) + a * h_r)
+    }
+}
+
+/// v = (Ṙ, ω̄, ṗ_f) as one vector.
+pub(crate) fn velocity_vector(c: &Config) -> DVector<f64> {
+    let mut v = DVector::zeros(6 + c.p_f_dot.len());
+    v.fixed_rows_mut::<3>(0).copy_from(&c.r_dot);
+    v.fixed_rows_mut::<3>(3).copy_from(&c.omega);
+    v.rows_mut(6, c.p_f_dot.len()).copy_from_slice(c.p_f_dot);
+    v
+}
+
+/// `rows · v` for 3 × n rows.
+fn rows_times(rows: &DMatrix<f64>, v: &[f64]) -> Vector3<f64> {
+    let mut out = Vector3::zeros();
+    for (j, &x) in v.iter().enumerate().take(rows.ncols()) {
+        out += rows.fixed_view::<3, 1>(0, j) * x;
+    }
+    out
+}
+
+/// Left Jacobian of SO(3): for E = exp(θ̃), Ė Eᵀ = (J_l(θ) θ̇)~.
+fn left_jacobian(th: &Vector3<f64>) -> Matrix3<f64> {
+    let (a, b, _, _) = jacobian_coefficients(th.norm());
+    let t = th.cross_matrix();
+    Matrix3::identity() + a * t + b * t * t
+}
+
+/// d/dε [J_l(θ + ε d)] d at ε = 0 (the angular acceleration bias of a rotating exp map).
+fn left_jacobian_rate(th: &Vector3<f64>, d: &Vector3<f64>) -> Vector3<f64> {
+    let (_, b, da, db) = jacobian_coefficients(th.norm());
+    let td = th.dot(d);
+    let t = th.cross_matrix();
+    da * td * (t * d) + db * td * (t * (t * d)) + b * d.cross(&(t * d))
+}
+
+/// Coefficients a = (1−cos t)/t², b = (t−sin t)/t³, a'/t, b'/t of the left Jacobian, with
+/// series below t = 0.05 where the closed forms cancel.
+fn jacobian_coefficients(t: f64) -> (f64, f64, f64, f64) {
+    if t < 0.05 {
+        let t2 = t * t;
+        let t4 = t2 * t2;
+        (
+            0.5 - t2 / 24.0 + t4 / 720.0,
+            1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0,
+            -1.0 / 12.0 + t2 / 180.0 - t4 / 6720.0,
+            -1.0 / 60.0 + t2 / 1260.0 - t4 / 60480.0,
+        )
+    } else {
+        let (s, co) = t.sin_cos();
+        let t2 = t * t;
+        (
+            (1.0 - co) / t2,
+            (t - s) / (t2 * t),
+            (t * s - 2.0 * (1.0 - co)) / (t2 * t2),
+            ((1.0 - co) * t - 3.0 * (t - s)) / (t2 * t2 * t),
+        )
+    }
+}
+
+impl Body for FlexibleBody {
+    fn n_f(&self) -> usize {
+        self.n_f
+    }
+
+    fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    fn mass_matrix(&self, c: &Config) -> DMatrix<f64> {
+        let mut ws = self.workspace();
+        let inr = self.inertia(c.p_f, c.p_t, &mut ws);
+        let a = c.rot.to_rotation_matrix().into_inner();
+        let n = self.n_vel();
+        let mut m = DMatrix::zeros(n, n);
+        self.fill_mass(&a, &inr, &ws, &mut m);
+        m
+    }
+
+    fn forces(&self, c: &Config, g: &Vector3<f64>) -> DVector<f64> {
+        let mut ws = self.workspace();
+        let inr = self.inertia(c.p_f, c.p_t, &mut ws);
+        let a = c.rot.to_rotation_matrix().into_inner();
+        let mut h = DVector::zeros(self.n_vel());
+        self.fill_forces(c, g, &a, &inr, &mut ws, &mut h);
+        h
+    }
+
+    fn n_markers(&self) -> usize {
+        self.interfaces.len()
+    }
+
+    fn marker(&self, k: usize, c: &Config) -> Marker {
+        let it = &self.interfaces[k];
+        let n_f = self.n_f;
+        let (u, th) = self.interface_deformed(k, c.p_f, c.p_t);
+        let a = c.rot.to_rotation_matrix().into_inner();
+        let w = c.omega;
+        // Body-frame rates of the master's translation and small rotation (ṗ_T neglected).
+        let ud = rows_times(&it.t_f, c.p_f_dot);
+        let thd = rows_times(&it.r_f, c.p_f_dot);
+        let jl = left_jacobian(&th);
+        let e = Rotation3::new(th).into_inner();
+
+        let n = 6 + n_f;
+        let mut jac_v = DMatrix::zeros(3, n);
+        jac_v.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
+        jac_v.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-a * u.cross_matrix()));
+        let mut jac_w = DMatrix::zeros(3, n);
+        jac_w.fixed_view_mut::<3, 3>(0, 3).copy_from(&a);
+        if n_f > 0 {
+            jac_v.view_mut((0, 6), (3, n_f)).copy_from(&(a * &it.t_f));
+            jac_w.view_mut((0, 6), (3, n_f)).copy_from(&(a * jl * &it.r_f));
+        }
+        let jthd = jl * thd;
+        Marker {
+            position: c.r + a * u,
+            rotation: a * e,
+            velocity: c.r_dot + a * (w.cross(&u) + ud),
+            angular_velocity: a * (w + jthd),
+            jac_v,
+            jac_w,
+            accel_bias: a * (w.cross(&w.cross(&u)) + 2.0 * w.cross(&ud)),
+            ang_accel_bias: a * (w.cross(&jthd) + left_jacobian_rate(&th, &thd)),
+        }
+    }
+}
