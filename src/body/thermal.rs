@@ -131,7 +131,7 @@ impl ThermalModel {
             convection_rows.iter().map(|r| if n_s > 0 { chol.solve(r) } else { r.clone() }).collect();
         // K_ss must be clearly positive definite (a Cholesky succeeds on round-off-positive
         // pivots too, so look at the eigenvalues).
-        let has_steady_state = {
+        let has_steady_state = n_s == 0 || {
             let ev = k_ss.clone().symmetric_eigenvalues();
             let max = ev.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             ev.iter().all(|&v| v > 1e-10 * max)
