@@ -90,8 +90,11 @@ fn marker_kinematics_match_finite_differences() {
             let alpha = &m0.jac_w * &curve.acc + m0.ang_accel_bias;
             let eal = (alpha_fd - alpha).norm() / alpha.norm();
             assert!(eal < 1e-5, "marker {k} angular acceleration: relative error {eal:e}");
-            // The bias terms are not negligible in this test.
-            assert!(m0.accel_bias.norm() > 0.05 * acc.norm() && m0.ang_accel_bias.norm() > 1e-3 * alpha.norm());
+            // The bias terms are not negligible in this test (large-rotation trial).
+            if trial == 0 {
+                assert!(m0.accel_bias.norm() > 0.05 * acc.norm(), "{} vs {}", m0.accel_bias.norm(), acc.norm());
+                assert!(m0.ang_accel_bias.norm() > 0.05 * alpha.norm(), "{} vs {}", m0.ang_accel_bias.norm(), alpha.norm());
+            }
             if trial == 0 {
                 eprintln!("marker {k}: velocity {ev:.1e}, ang. velocity {ew:.1e}, accel {ea:.1e}, ang. accel {eal:.1e}");
             }
