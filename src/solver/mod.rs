@@ -1,2 +1,8 @@
-//! Time integrators: generalized-α for the index-3 constrained mechanical system with the
-//! first-order thermal equations in the same Newton loop.
+//! Time integrators: generalized-α (Arnold & Brüls 2007, on the group R³ × SO(3) × Rⁿ of
+//! each body) for the index-3 constrained mechanical system, with the first-order
+//! (thermal) states integrated by the first-order form of the same scheme in the same
+//! Newton loop. See docs/theory.md, "Mechanism and integrator".
+
+mod generalized_alpha;
+
+pub use generalized_alpha::{GeneralizedAlpha, NewtonStats, SolverError, SolverOptions, StepStats};

@@ -1,0 +1,284 @@
+//! Joints and drivers as sets of scalar constraint equations built from three primitives
+//! (coincident points, perpendicular axes, an axis perpendicular to a separation), each
+//! giving its residual Φ, its velocity Jacobian row over v, and the velocity-dependent
+//! acceleration term, from the markers' Jacobians and biases.
+//!
+//! Conventions: a joint connects frame `a` to frame `b` (a body marker or a ground frame);
+//! the joint axis of revolute, cylindrical and prismatic joints is the z axis of both
+//! marker frames; d = p_b − p_a.
+//!
+//! For every scalar equation Φ(q, t) = 0 the evaluation provides
+//! * Φ,
+//! * the row J with Φ̇ = J v + Φ_t,
+//! * Φ_t (only the driver depends on time),
+//! * the bias b with Φ̈ = J v̇ + b, stored as γ = −b so that the acceleration-level
+//!   constraint reads J v̇ = γ.
+
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use std::fmt;
+
+/// A frame fixed to the ground: origin (global, m) and rotation (frame → global).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub position: Vector3<f64>,
+    pub rotation: Matrix3<f64>,
+}
+
+impl Frame {
+    /// A ground frame at `position` with axes parallel to the global axes.
+    pub fn at(position: Vector3<f64>) -> Self {
+        Frame { position, rotation: Matrix3::identity() }
+    }
+}
+
+/// What one side of a joint is attached to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Attach {
+    /// A frame fixed to the ground.
+    Ground(Frame),
+    /// Marker `marker` of body `body` (indices into the mechanism's bodies and that body's
+    /// markers).
+    Marker { body: usize, marker: usize },
+}
+
+/// Kinds of joints, with the equations they impose (a, b the two frames).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// p_a = p_b (3 equations).
+    Spherical,
+    /// Spherical plus (A_a axis_a) · (A_b axis_b) = 0 (4 equations); the axes are given in
+    /// the marker frames and must be perpendicular in the assembled configuration.
+    Universal { axis_a: Vector3<f64>, axis_b: Vector3<f64> },
+    /// Spherical plus z_a ⟂ x_b, z_a ⟂ y_b: rotation about the common z axis (5 equations).
+    Revolute,
+    /// z_a ⟂ x_b, z_a ⟂ y_b, x_a · d = 0, y_a · d = 0: slide along and turn about z_a
+    /// (4 equations).
+    Cylindrical,
+    /// Cylindrical plus x_a ⟂ y_b (no relative rotation): slide along z_a (5 equations).
+    Prismatic,
+}
+
+impl JointKind {
+    /// Number of scalar constraint equations.
+    pub fn n_equations(&self) -> usize {
+        match self {
+            JointKind::Spherical => 3,
+            JointKind::Universal { .. } | JointKind::Cylindrical => 4,
+            JointKind::Revolute | JointKind::Prismatic => 5,
+        }
+    }
+}
+
+/// A joint between two frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint {
+    pub kind: JointKind,
+    pub a: Attach,
+    pub b: Attach,
+}
+
+/// A prescribed angle φ(t) with its first two derivatives.
+pub enum AngleLaw {
+    /// φ = φ₀ + ω t.
+    ConstantSpeed { phi0: f64, speed: f64 },
+    /// Any law: returns (φ, φ̇, φ̈) at t.
+    Custom(Box<dyn Fn(f64) -> (f64, f64, f64) + Send + Sync>),
+}
+
+impl AngleLaw {
+    /// (φ, φ̇, φ̈) at time t.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        match self {
+            AngleLaw::ConstantSpeed { phi0, speed } => (phi0 + speed * t, *speed, 0.0),
+            AngleLaw::Custom(f) => f(t),
+        }
+    }
+}
+
+impl fmt::Debug for AngleLaw {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AngleLaw::ConstantSpeed { phi0, speed } => {
+                write!(f, "ConstantSpeed {{ phi0: {phi0}, speed: {speed} }}")
+            }
+            AngleLaw::Custom(_) => write!(f, "Custom(..)"),
+        }
+    }
+}
+
+/// A rotational driver: the angle of marker `marker` of body `body` about the z axis of a
+/// ground frame (rotation `ground`, marker x axis measured from the ground x axis towards
+/// the ground y axis) is φ(t). One equation, Φ = x_m · (y_g cos φ − x_g sin φ) = sin(θ − φ)
+/// for a marker turned by θ about z_g; it is meant for a body whose rotation axis is already
+/// fixed (revolute joint to ground about the same axis).
+#[derive(Debug)]
+pub struct RotationalDriver {
+    pub body: usize,
+    pub marker: usize,
+    pub ground: Matrix3<f64>,
+    pub law: AngleLaw,
+}
+
+/// Kinematics of one side of a joint, global frame.
+pub(crate) struct Kin {
+    /// Body index and velocity offset, `None` for the ground.
+    pub body: Option<(usize, usize)>,
+    pub p: Vector3<f64>,
+    pub rot: Matrix3<f64>,
+    pub v: Vector3<f64>,
+    pub w: Vector3<f64>,
+    pub bias_v: Vector3<f64>,
+    pub bias_w: Vector3<f64>,
+    pub jac_v: DMatrix<f64>,
+    pub jac_w: DMatrix<f64>,
+}
+
+impl Kin {
+    pub fn ground(f: &Frame) -> Self {
+        Kin {
+            body: None,
+            p: f.position,
+            rot: f.rotation,
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            bias_v: Vector3::zeros(),
+            bias_w: Vector3::zeros(),
+            jac_v: DMatrix::zeros(3, 0),
+            jac_w: DMatrix::zeros(3, 0),
+        }
+    }
+
+    fn axis(&self, local: &Vector3<f64>) -> Vector3<f64> {
+        self.rot * local
+    }
+}
+
+/// Output of a constraint evaluation, rows in joint order then driver order.
+#[derive(Clone, Debug)]
+pub struct ConstraintEval {
+    /// Φ(q, t).
+    pub phi: nalgebra::DVector<f64>,
+    /// Velocity Jacobian J = ∂Φ̇/∂v, n_c × n_vel.
+    pub jac: DMatrix<f64>,
+    /// Φ_t: Φ̇ = J v + Φ_t.
+    pub phi_t: nalgebra::DVector<f64>,
+    /// γ: Φ̈ = 0 ⇔ J v̇ = γ.
+    pub gamma: nalgebra::DVector<f64>,
+}
+
+/// Writes constraint rows into a [`ConstraintEval`].
+pub(crate) struct Rows<'e> {
+    pub ev: &'e mut ConstraintEval,
+    pub row: usize,
+}
+
+impl Rows<'_> {
+    /// J[row] += sign (cvᵀ jac_v + cwᵀ jac_w) of `k`.
+    fn add_jac(&mut self, k: &Kin, cv: &Vector3<f64>, cw: &Vector3<f64>, sign: f64) {
+        if let Some((_, off)) = k.body {
+            for j in 0..k.jac_v.ncols() {
+                let mut s = 0.0;
+                for i in 0..3 {
+                    s += cv[i] * k.jac_v[(i, j)] + cw[i] * k.jac_w[(i, j)];
+                }
+                self.ev.jac[(self.row, off + j)] += sign * s;
+            }
+        }
+    }
+
+    fn finish(&mut self, phi: f64, phi_t: f64, bias: f64) {
+        self.ev.phi[self.row] = phi;
+        self.ev.phi_t[self.row] = phi_t;
+        self.ev.gamma[self.row] = -bias;
+        self.row += 1;
+    }
+
+    /// Component `i` of p_b − p_a = 0.
+    fn position(&mut self, ka: &Kin, kb: &Kin, i: usize) {
+        let mut e = Vector3::zeros();
+        e[i] = 1.0;
+        let z = Vector3::zeros();
+        self.add_jac(kb, &e, &z, 1.0);
+        self.add_jac(ka, &e, &z, -1.0);
+        self.finish(kb.p[i] - ka.p[i], 0.0, kb.bias_v[i] - ka.bias_v[i]);
+    }
+
+    /// (A_a ā) · (A_b b̄) = 0: Φ̇ = (a × b) · (ω_a − ω_b).
+    fn dot1(&mut self, ka: &Kin, abar: &Vector3<f64>, kb: &Kin, bbar: &Vector3<f64>) {
+        let a = ka.axis(abar);
+        let b = kb.axis(bbar);
+        let axb = a.cross(&b);
+        let z = Vector3::zeros();
+        self.add_jac(ka, &z, &axb, 1.0);
+        self.add_jac(kb, &z, &axb, -1.0);
+        let dw = ka.w - kb.w;
+        let d_axb = ka.w.cross(&a).cross(&b) + a.cross(&kb.w.cross(&b));
+        let bias = axb.dot(&(ka.bias_w - kb.bias_w)) + d_axb.dot(&dw);
+        self.finish(a.dot(&b), 0.0, bias);
+    }
+
+    /// (A_a ā) · (p_b − p_a) = 0: Φ̇ = ω_a · (a × d) + a · (ṗ_b − ṗ_a).
+    fn dot2(&mut self, ka: &Kin, abar: &Vector3<f64>, kb: &Kin) {
+        let a = ka.axis(abar);
+        let d = kb.p - ka.p;
+        let d_dot = kb.v - ka.v;
+        let axd = a.cross(&d);
+        let z = Vector3::zeros();
+        self.add_jac(ka, &z, &axd, 1.0);
+        self.add_jac(kb, &a, &z, 1.0);
+        self.add_jac(ka, &a, &z, -1.0);
+        let wxa = ka.w.cross(&a);
+        let bias = axd.dot(&ka.bias_w)
+            + ka.w.dot(&wxa.cross(&d))
+            + 2.0 * wxa.dot(&d_dot)
+            + a.dot(&(kb.bias_v - ka.bias_v));
+        self.finish(a.dot(&d), 0.0, bias);
+    }
+
+    /// The joint's equations.
+    pub fn joint(&mut self, kind: &JointKind, ka: &Kin, kb: &Kin) {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        match kind {
+            JointKind::Spherical => (0..3).for_each(|i| self.position(ka, kb, i)),
+            JointKind::Universal { axis_a, axis_b } => {
+                (0..3).for_each(|i| self.position(ka, kb, i));
+                self.dot1(ka, axis_a, kb, axis_b);
+            }
+            JointKind::Revolute => {
+                (0..3).for_each(|i| self.position(ka, kb, i));
+                self.dot1(ka, &z, kb, &x);
+                self.dot1(ka, &z, kb, &y);
+            }
+            JointKind::Cylindrical | JointKind::Prismatic => {
+                self.dot1(ka, &z, kb, &x);
+                self.dot1(ka, &z, kb, &y);
+                self.dot2(ka, &x, kb);
+                self.dot2(ka, &y, kb);
+                if *kind == JointKind::Prismatic {
+                    self.dot1(ka, &x, kb, &y);
+                }
+            }
+        }
+    }
+
+    /// The driver equation Φ = e · c(t), e = x axis of the marker, c = y_g cos φ − x_g sin φ.
+    pub fn driver(&mut self, km: &Kin, ground: &Matrix3<f64>, law: &AngleLaw, t: f64) {
+        let (phi, phi_d, phi_dd) = law.eval(t);
+        let (s, c) = phi.sin_cos();
+        let xg: Vector3<f64> = ground.column(0).into();
+        let yg: Vector3<f64> = ground.column(1).into();
+        let cv = yg * c - xg * s;
+        let dv = xg * c + yg * s;
+        let c_dot = -phi_d * dv;
+        let c_ddot = -phi_dd * dv - phi_d * phi_d * cv;
+        let e = km.axis(&Vector3::x());
+        let exc = e.cross(&cv);
+        self.add_jac(km, &Vector3::zeros(), &exc, 1.0);
+        let wxe = km.w.cross(&e);
+        let bias = exc.dot(&km.bias_w)
+            + km.w.dot(&wxe.cross(&cv))
+            + 2.0 * wxe.dot(&c_dot)
+            + e.dot(&c_ddot);
+        self.finish(e.dot(&cv), e.dot(&c_dot), bias);
+    }
+}

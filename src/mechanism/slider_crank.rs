@@ -1,0 +1,128 @@
+//! The spatial slider-crank of DESIGN section 7, with any body as connecting rod.
+//!
+//! Geometry convention: the crank turns about the global x axis through the origin, its pin
+//! at (0, 0, r) at t = 0, at constant speed Ω (a rotational driver, φ = Ω t, positive about
+//! +x, so the pin is at (0, −r sin φ, r cos φ)); the rod's marker 0 joins the crank pin
+//! (spherical joint) and its marker 1 the slider (universal joint); the slider runs on a rail
+//! parallel to x at y = −e, z = 0 (prismatic joint to ground). Closure gives
+//! x_s(φ) = √(L² − e² − r² + 2 e r sin φ).
+//!
+//! The universal joint's slider-side axis is the global z axis (normal to the rail and to
+//! the offset); its rod-side axis is the rod's body y axis, chosen at t = 0 as z × u₀ (u₀
+//! the rod direction), so the rod never passes the gimbal-lock direction (|u · z| ≤ r/L).
+
+use super::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
+use crate::body::{Body, Config, RigidBody};
+use crate::scene::MechanismSpec;
+use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// Body index of the crank in [`slider_crank`]'s mechanism.
+pub const CRANK: usize = 0;
+/// Body index of the connecting rod.
+pub const ROD: usize = 1;
+/// Body index of the slider.
+pub const SLIDER: usize = 2;
+
+/// Rotation whose z axis is the global x axis (x → global y, y → global z): the joint frame
+/// of the crank bearing and of the rail.
+fn z_along_global_x() -> Matrix3<f64> {
+    Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()])
+}
+
+/// Build the slider-crank of `spec` with `rod` as connecting rod (marker 0 at the crank pin,
+/// marker 1 at the slider; body x axis along the rod) and gravity `gravity`. The initial
+/// state is consistent: closed-form positions (then projected, so a rod whose marker
+/// distance is not exactly L also assembles) and velocities from the velocity constraints.
+/// Attach the rod's thermal model afterwards with [`Mechanism::attach_first_order`] and call
+/// [`Mechanism::make_consistent`] if it changes the rod's length at t = 0.
+pub fn slider_crank(
+    spec: &MechanismSpec,
+    rod: Box<dyn Body>,
+    gravity: Vector3<f64>,
+) -> Result<Mechanism, MechanismError> {
+    let MechanismSpec::SliderCrank { crank_length: r, crank_speed: omega, offset: e, slider_mass, crank_mass } =
+        *spec;
+    let bad = |m: String| Err(MechanismError::Invalid(format!("slider-crank: {m}")));
+    if !(r > 0.0 && r.is_finite()) || !(e >= 0.0 && e.is_finite()) || !omega.is_finite() {
+        return bad(format!("crank length {r} m, offset {e} m, speed {omega} rad/s must be finite, r > 0"));
+    }
+    if !(crank_mass > 0.0 && crank_mass.is_finite()) {
+        return bad(format!("crank mass {crank_mass} kg must be positive"));
+    }
+    if rod.n_markers() < 2 {
+        return bad(format!("the rod needs 2 markers (crank pin, slider), it has {}", rod.n_markers()));
+    }
+    // Rod length from the undeformed markers.
+    let zeros = vec![0.0; rod.n_f()];
+    let c0 = Config {
+        r: Vector3::zeros(),
+        rot: UnitQuaternion::identity(),
+        p_f: &zeros,
+        p_t: &[],
+        r_dot: Vector3::zeros(),
+        omega: Vector3::zeros(),
+        p_f_dot: &zeros,
+    };
+    let (m0, m1) = (rod.marker(0, &c0), rod.marker(1, &c0));
+    let l = (m1.position - m0.position).norm();
+    let disc = l * l - e * e - r * r; // x_s² at φ = 0
+    if !(disc > 0.0) || l - r < e {
+        return bad(format!(
+            "rod length {l} m cannot reach the rail (needs L > r + e = {} m for a full revolution)",
+            r + e
+        ));
+    }
+    let x_s = disc.sqrt();
+    let rod_mass = rod.mass();
+    let slider_mass = slider_mass.unwrap_or(0.5 * rod_mass);
+    if !(slider_mass > 0.0 && slider_mass.is_finite()) {
+        return bad(format!("slider mass {slider_mass} kg must be positive"));
+    }
+
+    let mut mech = Mechanism::new(gravity);
+
+    // Crank: a slender bar from the axis to the pin, along its body z.
+    let ic = crank_mass * r * r / 12.0;
+    let crank = RigidBody::from_com(crank_mass, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
+        .with_marker(Vector3::zeros(), z_along_global_x())
+        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let mut v_crank = DVector::zeros(6);
+    v_crank[3] = omega;
+    mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), v_crank)?;
+
+    // Rod: body x along the rod, y = z × u₀ (the universal joint's rod-side axis).
+    let pin = Vector3::new(0.0, 0.0, r);
+    let slider_pos = Vector3::new(x_s, -e, 0.0);
+    let u0 = (slider_pos - pin).normalize();
+    let y0 = Vector3::z().cross(&u0).normalize();
+    let rot_rod = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)]));
+    let rot_rod = UnitQuaternion::from_rotation_matrix(&rot_rod);
+    // The rod frame origin sits at marker 0 for the undeformed rod.
+    let r_rod = pin - rot_rod * m0.position;
+    let n_f = rod.n_f();
+    let pose_rod = Pose { r: r_rod, rot: rot_rod, p_f: vec![0.0; n_f] };
+    mech.add_body("rod", rod, pose_rod, DVector::zeros(6 + n_f))?;
+
+    // Slider: a small block, axes parallel to the global axes.
+    let is = slider_mass * 0.02 * 0.02 / 6.0;
+    let slider = RigidBody::from_com(slider_mass, Vector3::zeros(), Matrix3::from_diagonal_element(is))
+        .with_marker(Vector3::zeros(), z_along_global_x())
+        .with_marker(Vector3::zeros(), Matrix3::identity());
+    mech.add_body("slider", Box::new(slider), Pose::rigid(slider_pos, UnitQuaternion::identity()), DVector::zeros(6))?;
+
+    let bearing = Frame { position: Vector3::zeros(), rotation: z_along_global_x() };
+    let rail = Frame { position: Vector3::new(0.0, -e, 0.0), rotation: z_along_global_x() };
+    let mk = |body, marker| Attach::Marker { body, marker };
+    mech.add_joint(JointKind::Revolute, Attach::Ground(bearing), mk(CRANK, 0))?;
+    mech.add_joint(JointKind::Spherical, mk(CRANK, 1), mk(ROD, 0))?;
+    mech.add_joint(JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() }, mk(ROD, 1), mk(SLIDER, 1))?;
+    mech.add_joint(JointKind::Prismatic, Attach::Ground(rail), mk(SLIDER, 0))?;
+    mech.add_driver(RotationalDriver {
+        body: CRANK,
+        marker: 0,
+        ground: bearing.rotation,
+        law: AngleLaw::ConstantSpeed { phi0: 0.0, speed: omega },
+    })?;
+    mech.make_consistent(1e-13 * l.max(1.0))?;
+    Ok(mech)
+}

@@ -1,0 +1,440 @@
+//! Generalized-α for the index-3 constrained system of a [`Mechanism`], after Arnold &
+//! Brüls (2007), with body configurations updated on R³ × SO(3) × Rⁿ:
+//!
+//!   M(q₁) v̇₁ + J(q₁)ᵀ λ₁ = h(q₁, v₁),  Φ(q₁, t₁) = 0,
+//!   q₁ = q₀ ∘ exp(Δq),  Δq = h v₀ + h²(½ − β) a₀ + h² β a₁,
+//!   v₁ = v₀ + h(1 − γ) a₀ + h γ a₁,  (1 − α_m) a₁ + α_m a₀ = (1 − α_f) v̇₁ + α_f v̇₀,
+//!
+//! and the first-order states by the first-order form of the same recurrence,
+//!
+//!   ż₁ = f(t₁, z₁),  z₁ = z₀ + h(1 − γ) w₀ + h γ w₁,  (1 − α_m) w₁ + α_m w₀ = (1 − α_f) ż₁ + α_f ż₀,
+//!
+//! which is second-order accurate (γ = ½ + α_f − α_m) and A-stable with spectral radius ρ∞
+//! at infinity for ρ∞ ∈ [0.5, 1] (1/3 at ρ∞ = 0).
+//!
+//! Newton unknowns: the tangent increment Δq (v, v̇, a follow linearly: ∂v̇/∂Δq = β',
+//! ∂v/∂Δq = γ'), λ, and z. The mechanical rows are divided by β' = (1 − α_m)/(β h² (1 − α_f))
+//! and the multipliers scaled by 1/β', so that the iteration matrix
+//!   [M + (γ'/β') C_t + K_t/β'   Jᵀ]
+//!   [J                          0 ]
+//! is O(1) for any h (Bottasso, Bauchau & Cardona's scaling). C_t and K_t are optional
+//! finite-difference tangents of the mechanical residual (on by default when a body has
+//! structural coordinates); the matrix is LU-factorised and reused across iterations and
+//! steps until convergence slows (modified Newton). The first-order block I − F/κ is
+//! factorised once (F = ∂f/∂z is constant). The small coupling of z into the mechanical
+//! residual (through p_T) is left out of the iteration matrix.
+
+use crate::body::Config;
+use crate::mechanism::{Mechanism, MechanismError, Pose};
+use nalgebra::{DMatrix, DVector, Dyn, LU};
+
+/// Why the integrator stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum SolverError {
+    #[error("generalized-α: invalid settings: {0}")]
+    InvalidSettings(String),
+    #[error("generalized-α: inconsistent initial state: {0}")]
+    Initial(#[from] MechanismError),
+    #[error(
+        "generalized-α: Newton did not converge at t = {time} s (step {step} s): scaled residual \
+         {residual:e} after {iterations} iterations; {hint}"
+    )]
+    NewtonFailure { time: f64, step: f64, residual: f64, iterations: usize, hint: &'static str },
+    #[error("generalized-α: singular iteration matrix at t = {time} s; {hint}")]
+    SingularMatrix { time: f64, hint: &'static str },
+}
+
+const HINT_STEP: &str = "reduce the step size h, or check the joint geometry and the initial conditions";
+const HINT_SINGULAR: &str =
+    "redundant or degenerate constraints (check the joint axes, e.g. a universal joint at gimbal lock)";
+
+/// Newton settings.
+#[derive(Clone, Debug)]
+pub struct SolverOptions {
+    /// Convergence: every component of the Newton correction of Δq (m, rad, p_f units) is at
+    /// most `atol + rtol ‖Δq‖∞`, and of z at most `atol_first_order + rtol |z_i|`.
+    pub atol: f64,
+    pub rtol: f64,
+    pub atol_first_order: f64,
+    /// Iterations before a step is declared failed.
+    pub max_iterations: usize,
+    /// Add the finite-difference tangents C_t, K_t to the iteration matrix; `None`: only
+    /// when some body has structural coordinates (stiff elastic modes need K_t).
+    pub fd_stiffness: Option<bool>,
+    /// Reuse the factorised iteration matrix across iterations and steps.
+    pub reuse_jacobian: bool,
+    /// Rebuild the matrix when the correction shrinks by less than this factor per iteration.
+    pub refresh_contraction: f64,
+    /// Rebuild the matrix at the next step when a step needed more iterations than this.
+    pub refresh_iterations: usize,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            atol: 1e-11,
+            rtol: 1e-9,
+            atol_first_order: 1e-9,
+            max_iterations: 20,
+            fd_stiffness: None,
+            reuse_jacobian: true,
+            refresh_contraction: 0.25,
+            refresh_iterations: 3,
+        }
+    }
+}
+
+/// Statistics of one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Iteration-matrix factorisations.
+    pub jacobian_updates: usize,
+    /// Final correction norm relative to the tolerance (≤ 1 when converged).
+    pub correction: f64,
+}
+
+/// Cumulative Newton statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NewtonStats {
+    pub steps: usize,
+    pub iterations: usize,
+    pub jacobian_updates: usize,
+    pub max_iterations_in_step: usize,
+}
+
+/// The generalized-α integrator over a borrowed mechanism.
+pub struct GeneralizedAlpha<'m> {
+    mech: &'m Mechanism,
+    h: f64,
+    rho_inf: f64,
+    alpha_m: f64,
+    alpha_f: f64,
+    gamma: f64,
+    beta: f64,
+    opts: SolverOptions,
+    fd: bool,
+    t: f64,
+    poses: Vec<Pose>,
+    v: DVector<f64>,
+    vdot: DVector<f64>,
+    a: DVector<f64>,
+    lambda: DVector<f64>,
+    z: DVector<f64>,
+    zdot: DVector<f64>,
+    w: DVector<f64>,
+    p_t: Vec<Vec<f64>>,
+    lu: Option<LU<f64, Dyn, Dyn>>,
+    thermal_lu: Option<LU<f64, Dyn, Dyn>>,
+    refresh_next: bool,
+    stats: NewtonStats,
+}
+
+impl<'m> GeneralizedAlpha<'m> {
+    /// An integrator with fixed step `h` and spectral radius at infinity `rho_inf` ∈ [0, 1],
+    /// starting at t = 0 from the mechanism's initial state with consistent accelerations
+    /// and multipliers (index-1 system) and ż₀ = f(0, z₀).
+    pub fn new(mech: &'m Mechanism, h: f64, rho_inf: f64, opts: SolverOptions) -> Result<Self, SolverError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(SolverError::InvalidSettings(format!("step h = {h} s must be positive and finite")));
+        }
+        if !(0.0..=1.0).contains(&rho_inf) {
+            return Err(SolverError::InvalidSettings(format!("rho_inf = {rho_inf} must lie in [0, 1]")));
+        }
+        if opts.max_iterations == 0 || !(opts.atol > 0.0) || !(opts.rtol >= 0.0) || !(opts.atol_first_order > 0.0) {
+            return Err(SolverError::InvalidSettings(format!("Newton options {opts:?}")));
+        }
+        let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+        let alpha_f = rho_inf / (rho_inf + 1.0);
+        let gamma = 0.5 + alpha_f - alpha_m;
+        let beta = 0.25 * (gamma + 0.5).powi(2);
+        let fd = opts
+            .fd_stiffness
+            .unwrap_or_else(|| (0..mech.n_bodies()).any(|b| mech.body(b).n_f() > 0));
+        let poses = mech.initial_poses();
+        let v = mech.initial_velocities();
+        let z = mech.initial_first_order();
+        let p_t = mech.thermal_outputs(0.0, &z);
+        let (vdot, lambda) = mech.accelerations(0.0, &poses, &v, &p_t)?;
+        let mut zdot = DVector::zeros(z.len());
+        mech.first_order_rates(0.0, &z, &mut zdot);
+        let mut s = GeneralizedAlpha {
+            mech,
+            h,
+            rho_inf,
+            alpha_m,
+            alpha_f,
+            gamma,
+            beta,
+            opts,
+            fd,
+            t: 0.0,
+            poses,
+            a: vdot.clone(),
+            v,
+            vdot,
+            lambda,
+            w: zdot.clone(),
+            z,
+            zdot,
+            p_t,
+            lu: None,
+            thermal_lu: None,
+            refresh_next: true,
+            stats: NewtonStats::default(),
+        };
+        if mech.n_first_order() > 0 {
+            let f = mech.first_order_jacobian();
+            let n = f.nrows();
+            let m = DMatrix::identity(n, n) - f / s.kappa();
+            s.thermal_lu = Some(m.lu());
+        }
+        Ok(s)
+    }
+
+    /// β' = ∂v̇₁/∂Δq.
+    fn beta_p(&self) -> f64 {
+        (1.0 - self.alpha_m) / (self.beta * self.h * self.h * (1.0 - self.alpha_f))
+    }
+    /// γ' = ∂v₁/∂Δq.
+    fn gamma_p(&self) -> f64 {
+        self.gamma / (self.beta * self.h)
+    }
+    /// κ = ∂ż₁/∂z₁.
+    fn kappa(&self) -> f64 {
+        (1.0 - self.alpha_m) / (self.h * self.gamma * (1.0 - self.alpha_f))
+    }
+
+    /// Mechanical residual M v̇ − h + Jᵀ λ.
+    fn residual(&self, t: f64, q: &[Pose], v: &DVector<f64>, vdot: &DVector<f64>, lam: &DVector<f64>, p_t: &[Vec<f64>]) -> (DVector<f64>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
+        let d = self.mech.dynamics(q, v, p_t);
+        let ev = self.mech.constraints(t, q, v, p_t);
+        let r = &d.mass * vdot - &d.forces + ev.jac.tr_mul(lam);
+        (r, d.mass, ev.jac, ev.phi)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn build_matrix(
+        &mut self,
+        t: f64,
+        q: &[Pose],
+        v: &DVector<f64>,
+        vdot: &DVector<f64>,
+        lam: &DVector<f64>,
+        p_t: &[Vec<f64>],
+        r: &DVector<f64>,
+        mass: &DMatrix<f64>,
+        jac: &DMatrix<f64>,
+    ) {
+        let (nv, nc) = (jac.ncols(), jac.nrows());
+        let mut s11 = mass.clone();
+        if self.fd {
+            let (bp, gp) = (self.beta_p(), self.gamma_p());
+            let mut dq = DVector::zeros(nv);
+            for j in 0..nv {
+                // K_t column: tangent perturbation of the configuration.
+                let eps = 1e-7;
+                dq[j] = eps;
+                let qp = self.mech.retract(q, &dq);
+                dq[j] = 0.0;
+                let rp = self.residual(t, &qp, v, vdot, lam, p_t).0;
+                let col_k = (rp - r) / eps;
+                // C_t column: velocity perturbation.
+                let eps_v = 1e-7 * (1.0 + v[j].abs());
+                let mut vp = v.clone();
+                vp[j] += eps_v;
+                let rv = self.residual(t, q, &vp, vdot, lam, p_t).0;
+                let col_c = (rv - r) / eps_v;
+                let mut col = s11.column_mut(j);
+                col += col_k / bp + col_c * (gp / bp);
+            }
+        }
+        let mut s = DMatrix::zeros(nv + nc, nv + nc);
+        s.view_mut((0, 0), (nv, nv)).copy_from(&s11);
+        s.view_mut((nv, 0), (nc, nv)).copy_from(jac);
+        s.view_mut((0, nv), (nv, nc)).copy_from(&jac.transpose());
+        self.lu = Some(s.lu());
+        self.stats.jacobian_updates += 1;
+    }
+
+    /// Advance one step of size h.
+    pub fn step(&mut self) -> Result<StepStats, SolverError> {
+        let mech = self.mech;
+        let (h, am, af, g, b) = (self.h, self.alpha_m, self.alpha_f, self.gamma, self.beta);
+        let (bp, gp, kappa) = (self.beta_p(), self.gamma_p(), self.kappa());
+        let nv = mech.n_vel();
+        let t1 = self.t + h;
+
+        // Predictor: v̇₁ = v̇₀, λ₁ = λ₀, ż₁ = ż₀.
+        let mut vdot1 = self.vdot.clone();
+        let mut a1 = (&self.vdot * af - &self.a * am + &vdot1 * (1.0 - af)) / (1.0 - am);
+        let mut v1 = &self.v + &self.a * (h * (1.0 - g)) + &a1 * (h * g);
+        let mut dq = &self.v * h + &self.a * (h * h * (0.5 - b)) + &a1 * (h * h * b);
+        let mut lam = self.lambda.clone();
+        let mut zdot1 = self.zdot.clone();
+        let mut w1 = (&self.zdot * af - &self.w * am + &zdot1 * (1.0 - af)) / (1.0 - am);
+        let mut z1 = &self.z + &self.w * (h * (1.0 - g)) + &w1 * (h * g);
+        let mut rate = DVector::zeros(z1.len());
+
+        let mut refresh = self.lu.is_none() || self.refresh_next || !self.opts.reuse_jacobian;
+        let mut updates = 0;
+        let mut prev = f64::INFINITY;
+        let mut last_residual = f64::NAN;
+        let mut iterations = 0;
+        let mut norm = f64::INFINITY;
+        while iterations < self.opts.max_iterations {
+            iterations += 1;
+            let q1 = mech.retract(&self.poses, &dq);
+            let p_t1 = mech.thermal_outputs(t1, &z1);
+            let (r, mass, jac, phi) = self.residual(t1, &q1, &v1, &vdot1, &lam, &p_t1);
+            let mut rhs = DVector::zeros(nv + phi.len());
+            rhs.rows_mut(0, nv).copy_from(&(-&r / bp));
+            rhs.rows_mut(nv, phi.len()).copy_from(&(-&phi));
+            last_residual = rhs.amax();
+            if !last_residual.is_finite() {
+                break;
+            }
+            let built_now = refresh;
+            if refresh {
+                self.build_matrix(t1, &q1, &v1, &vdot1, &lam, &p_t1, &r, &mass, &jac);
+                updates += 1;
+                refresh = false;
+            }
+            let Some(sol) = self.lu.as_ref().and_then(|lu| lu.solve(&rhs)) else {
+                return Err(SolverError::SingularMatrix { time: t1, hint: HINT_SINGULAR });
+            };
+            let delta = sol.rows(0, nv);
+            dq += delta;
+            v1 += delta * gp;
+            vdot1 += delta * bp;
+            a1 += delta / (b * h * h);
+            lam += sol.rows(nv, phi.len()) * bp;
+            let tol_q = self.opts.atol + self.opts.rtol * dq.amax();
+            norm = delta.amax() / tol_q;
+
+            if let Some(tlu) = &self.thermal_lu {
+                mech.first_order_rates(t1, &z1, &mut rate);
+                let rz = (&zdot1 - &rate) / (-kappa);
+                let Some(dz) = tlu.solve(&rz) else {
+                    return Err(SolverError::SingularMatrix { time: t1, hint: "singular first-order iteration matrix I − F/κ" });
+                };
+                z1 += &dz;
+                zdot1 += &dz * kappa;
+                w1 += &dz / (h * g);
+                for i in 0..dz.len() {
+                    let tol = self.opts.atol_first_order + self.opts.rtol * z1[i].abs();
+                    norm = norm.max(dz[i].abs() / tol);
+                }
+            }
+            if !norm.is_finite() {
+                break;
+            }
+            if norm <= 1.0 {
+                break;
+            }
+            // Slow contraction: rebuild the matrix at the next iterate, unless it is fresh.
+            if norm > self.opts.refresh_contraction * prev && !built_now {
+                refresh = true;
+            }
+            prev = norm;
+        }
+        self.stats.iterations += iterations;
+        if !(norm <= 1.0) {
+            self.refresh_next = true;
+            return Err(SolverError::NewtonFailure {
+                time: t1,
+                step: h,
+                residual: last_residual,
+                iterations,
+                hint: HINT_STEP,
+            });
+        }
+        self.refresh_next = iterations > self.opts.refresh_iterations;
+        self.poses = mech.retract(&self.poses, &dq);
+        self.v = v1;
+        self.vdot = vdot1;
+        self.a = a1;
+        self.lambda = lam;
+        self.z = z1;
+        self.zdot = zdot1;
+        self.w = w1;
+        self.t = t1;
+        self.p_t = mech.thermal_outputs(t1, &self.z);
+        self.stats.steps += 1;
+        self.stats.max_iterations_in_step = self.stats.max_iterations_in_step.max(iterations);
+        Ok(StepStats { iterations, jacobian_updates: updates, correction: norm })
+    }
+
+    /// Step until `t_end` (within h/2); returns the cumulative statistics.
+    pub fn run_to(&mut self, t_end: f64) -> Result<NewtonStats, SolverError> {
+        while self.t < t_end - 0.5 * self.h {
+            self.step()?;
+        }
+        Ok(self.stats)
+    }
+
+    /// Current time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// Step size h, s.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+    /// ρ∞ and the derived (α_m, α_f, γ, β).
+    pub fn parameters(&self) -> (f64, f64, f64, f64, f64) {
+        (self.rho_inf, self.alpha_m, self.alpha_f, self.gamma, self.beta)
+    }
+    /// The mechanism.
+    pub fn mechanism(&self) -> &'m Mechanism {
+        self.mech
+    }
+    /// Body poses.
+    pub fn poses(&self) -> &[Pose] {
+        &self.poses
+    }
+    /// Configuration and velocity of body `b`.
+    pub fn config(&self, b: usize) -> Config<'_> {
+        self.mech.configs(&self.poses, &self.v, &self.p_t)[b]
+    }
+    /// Global velocity vector v.
+    pub fn velocities(&self) -> &DVector<f64> {
+        &self.v
+    }
+    /// Global acceleration vector v̇.
+    pub fn accelerations(&self) -> &DVector<f64> {
+        &self.vdot
+    }
+    /// Lagrange multipliers λ (constraint rows in the mechanism's order; M v̇ + Jᵀλ = h).
+    pub fn multipliers(&self) -> &DVector<f64> {
+        &self.lambda
+    }
+    /// All first-order states z.
+    pub fn first_order_states(&self) -> &DVector<f64> {
+        &self.z
+    }
+    /// First-order states of body `b`.
+    pub fn first_order_states_of(&self, b: usize) -> &[f64] {
+        &self.z.as_slice()[self.mech.first_order_range(b)]
+    }
+    /// The bodies' p_T at the current time.
+    pub fn thermal_outputs(&self) -> &[Vec<f64>] {
+        &self.p_t
+    }
+    /// Constraint residuals: position level Φ and velocity level J v + Φ_t.
+    pub fn constraint_residuals(&self) -> (DVector<f64>, DVector<f64>) {
+        let ev = self.mech.constraints(self.t, &self.poses, &self.v, &self.p_t);
+        let vel = &ev.jac * &self.v + &ev.phi_t;
+        (ev.phi, vel)
+    }
+    /// Kinetic energy plus the potential of gravity, J (elastic strain energy is not part
+    /// of the `Body` trait and not included).
+    pub fn energy(&self) -> f64 {
+        self.mech.kinetic_energy(&self.poses, &self.v, &self.p_t) + self.mech.gravity_potential(&self.poses, &self.p_t)
+    }
+    /// Cumulative Newton statistics.
+    pub fn stats(&self) -> NewtonStats {
+        self.stats
+    }
+}
