@@ -7,7 +7,7 @@
 mod mech_common;
 use mech_common::{ModalRod, Rng};
 use nalgebra::{DVector, Matrix3, Vector3};
-use thermoflex::body::{Body as _, RigidBody};
+use thermoflex::body::RigidBody;
 use thermoflex::mechanism::*;
 
 fn random_body(rng: &mut Rng) -> RigidBody {

@@ -26,7 +26,19 @@
 
 use crate::body::Config;
 use crate::mechanism::{Mechanism, MechanismError, Pose};
-use nalgebra::{DMatrix, DVector, Dyn, LU};
+use nalgebra::{DMatrix, DVector, Dyn, LU, Matrix3, Vector3};
+
+/// Right Jacobian of SO(3): exp(x + δ) ≈ exp(x) exp(T(x) δ).
+fn so3_right_jacobian(x: &Vector3<f64>) -> Matrix3<f64> {
+    let th = x.norm();
+    let xt = x.cross_matrix();
+    let (c1, c2) = if th < 1e-6 {
+        (0.5 - th * th / 24.0, 1.0 / 6.0 - th * th / 120.0)
+    } else {
+        ((1.0 - th.cos()) / (th * th), (th - th.sin()) / (th * th * th))
+    };
+    Matrix3::identity() - xt * c1 + xt * xt * c2
+}
 
 /// Why the integrator stopped.
 #[derive(Debug, thiserror::Error)]
@@ -63,7 +75,8 @@ pub struct SolverOptions {
     pub fd_stiffness: Option<bool>,
     /// Reuse the factorised iteration matrix across iterations and steps.
     pub reuse_jacobian: bool,
-    /// Rebuild the matrix when the correction shrinks by less than this factor per iteration.
+    /// Rebuild the matrix when the corrections contract by a factor θ larger than this per
+    /// iteration (at once within a step, and at the start of the next step).
     pub refresh_contraction: f64,
     /// Rebuild the matrix at the next step when a step needed more iterations than this.
     pub refresh_iterations: usize,
@@ -79,7 +92,7 @@ impl Default for SolverOptions {
             fd_stiffness: None,
             reuse_jacobian: true,
             refresh_contraction: 0.25,
-            refresh_iterations: 3,
+            refresh_iterations: 4,
         }
     }
 }
@@ -91,7 +104,7 @@ pub struct StepStats {
     pub iterations: usize,
     /// Iteration-matrix factorisations.
     pub jacobian_updates: usize,
-    /// Final correction norm relative to the tolerance (≤ 1 when converged).
+    /// Last Newton correction relative to the tolerance.
     pub correction: f64,
 }
 
@@ -128,6 +141,8 @@ pub struct GeneralizedAlpha<'m> {
     lu: Option<LU<f64, Dyn, Dyn>>,
     thermal_lu: Option<LU<f64, Dyn, Dyn>>,
     refresh_next: bool,
+    /// v̇ and λ of the previous step, for the predictor.
+    previous: Option<(DVector<f64>, DVector<f64>)>,
     stats: NewtonStats,
 }
 
@@ -159,6 +174,16 @@ impl<'m> GeneralizedAlpha<'m> {
         let (vdot, lambda) = mech.accelerations(0.0, &poses, &v, &p_t)?;
         let mut zdot = DVector::zeros(z.len());
         mech.first_order_rates(0.0, &z, &mut zdot);
+        // Perturbed starting values (Arnold, Brüls & Cardona 2015): a₀ = v̇(Δα h) and
+        // w₀ = ż(Δα h), Δα = α_m − α_f, evaluated on the Taylor expansion of the initial
+        // state; with a₀ = v̇₀ the accelerations and multipliers would carry an O(h) error.
+        let delta = (alpha_m - alpha_f) * h;
+        let q_d = mech.retract(&poses, &(&v * delta + &vdot * (0.5 * delta * delta)));
+        let v_d = &v + &vdot * delta;
+        let z_d = &z + &zdot * delta;
+        let (a0, _) = mech.accelerations(delta, &q_d, &v_d, &mech.thermal_outputs(delta, &z_d))?;
+        let mut w0 = DVector::zeros(z.len());
+        mech.first_order_rates(delta, &z_d, &mut w0);
         let mut s = GeneralizedAlpha {
             mech,
             h,
@@ -171,17 +196,18 @@ impl<'m> GeneralizedAlpha<'m> {
             fd,
             t: 0.0,
             poses,
-            a: vdot.clone(),
+            a: a0,
             v,
             vdot,
             lambda,
-            w: zdot.clone(),
+            w: w0,
             z,
             zdot,
             p_t,
             lu: None,
             thermal_lu: None,
             refresh_next: true,
+            previous: None,
             stats: NewtonStats::default(),
         };
         if mech.n_first_order() > 0 {
@@ -214,11 +240,14 @@ impl<'m> GeneralizedAlpha<'m> {
         (r, d.mass, ev.jac, ev.phi)
     }
 
+    /// Build and factorise the iteration matrix at the iterate Δq (configuration
+    /// q₀ ∘ exp(Δq)). The constraint rows are J T(Δq), T the tangent operator of each body's
+    /// rotation increment, so that the linearisation is exact in Δq on SO(3).
     #[allow(clippy::too_many_arguments)]
     fn build_matrix(
         &mut self,
         t: f64,
-        q: &[Pose],
+        dq: &DVector<f64>,
         v: &DVector<f64>,
         vdot: &DVector<f64>,
         lam: &DVector<f64>,
@@ -227,24 +256,26 @@ impl<'m> GeneralizedAlpha<'m> {
         mass: &DMatrix<f64>,
         jac: &DMatrix<f64>,
     ) {
+        let mech = self.mech;
         let (nv, nc) = (jac.ncols(), jac.nrows());
         let mut s11 = mass.clone();
         if self.fd {
             let (bp, gp) = (self.beta_p(), self.gamma_p());
-            let mut dq = DVector::zeros(nv);
+            let mut dqp = dq.clone();
+            let q1 = mech.retract(&self.poses, dq);
             for j in 0..nv {
-                // K_t column: tangent perturbation of the configuration.
-                let eps = 1e-7;
-                dq[j] = eps;
-                let qp = self.mech.retract(q, &dq);
-                dq[j] = 0.0;
+                // K_t column: perturb Δq itself (includes the tangent operator).
+                let eps = 1e-7 * (1.0 + dq[j].abs());
+                dqp[j] += eps;
+                let qp = mech.retract(&self.poses, &dqp);
+                dqp[j] = dq[j];
                 let rp = self.residual(t, &qp, v, vdot, lam, p_t).0;
                 let col_k = (rp - r) / eps;
                 // C_t column: velocity perturbation.
                 let eps_v = 1e-7 * (1.0 + v[j].abs());
                 let mut vp = v.clone();
                 vp[j] += eps_v;
-                let rv = self.residual(t, q, &vp, vdot, lam, p_t).0;
+                let rv = self.residual(t, &q1, &vp, vdot, lam, p_t).0;
                 let col_c = (rv - r) / eps_v;
                 let mut col = s11.column_mut(j);
                 col += col_k / bp + col_c * (gp / bp);
@@ -252,8 +283,16 @@ impl<'m> GeneralizedAlpha<'m> {
         }
         let mut s = DMatrix::zeros(nv + nc, nv + nc);
         s.view_mut((0, 0), (nv, nv)).copy_from(&s11);
-        s.view_mut((nv, 0), (nc, nv)).copy_from(jac);
         s.view_mut((0, nv), (nv, nc)).copy_from(&jac.transpose());
+        let mut jt = jac.clone();
+        for b in 0..mech.n_bodies() {
+            let o = mech.vel_range(b).start + 3;
+            let x = Vector3::new(dq[o], dq[o + 1], dq[o + 2]);
+            let tb = so3_right_jacobian(&x);
+            let cols = jt.columns(o, 3) * tb;
+            jt.columns_mut(o, 3).copy_from(&cols);
+        }
+        s.view_mut((nv, 0), (nc, nv)).copy_from(&jt);
         self.lu = Some(s.lu());
         self.stats.jacobian_updates += 1;
     }
@@ -266,12 +305,15 @@ impl<'m> GeneralizedAlpha<'m> {
         let nv = mech.n_vel();
         let t1 = self.t + h;
 
-        // Predictor: v̇₁ = v̇₀, λ₁ = λ₀, ż₁ = ż₀.
-        let mut vdot1 = self.vdot.clone();
+        // Predictor: v̇ and λ extrapolated linearly from the last two steps (constant on
+        // the first step), ż₁ = ż₀.
+        let (mut vdot1, mut lam) = match &self.previous {
+            Some((vd, l)) => (&self.vdot * 2.0 - vd, &self.lambda * 2.0 - l),
+            None => (self.vdot.clone(), self.lambda.clone()),
+        };
         let mut a1 = (&self.vdot * af - &self.a * am + &vdot1 * (1.0 - af)) / (1.0 - am);
         let mut v1 = &self.v + &self.a * (h * (1.0 - g)) + &a1 * (h * g);
         let mut dq = &self.v * h + &self.a * (h * h * (0.5 - b)) + &a1 * (h * h * b);
-        let mut lam = self.lambda.clone();
         let mut zdot1 = self.zdot.clone();
         let mut w1 = (&self.zdot * af - &self.w * am + &zdot1 * (1.0 - af)) / (1.0 - am);
         let mut z1 = &self.z + &self.w * (h * (1.0 - g)) + &w1 * (h * g);
@@ -283,6 +325,8 @@ impl<'m> GeneralizedAlpha<'m> {
         let mut last_residual = f64::NAN;
         let mut iterations = 0;
         let mut norm = f64::INFINITY;
+        let mut converged = false;
+        let mut max_theta: f64 = 0.0;
         while iterations < self.opts.max_iterations {
             iterations += 1;
             let q1 = mech.retract(&self.poses, &dq);
@@ -297,7 +341,7 @@ impl<'m> GeneralizedAlpha<'m> {
             }
             let built_now = refresh;
             if refresh {
-                self.build_matrix(t1, &q1, &v1, &vdot1, &lam, &p_t1, &r, &mass, &jac);
+                self.build_matrix(t1, &dq, &v1, &vdot1, &lam, &p_t1, &r, &mass, &jac);
                 updates += 1;
                 refresh = false;
             }
@@ -330,17 +374,31 @@ impl<'m> GeneralizedAlpha<'m> {
             if !norm.is_finite() {
                 break;
             }
-            if norm <= 1.0 {
-                break;
+            // Convergence (Hairer & Wanner's test): the remaining error, estimated from the
+            // contraction rate θ as θ/(1 − θ) times the last correction, within tolerance.
+            // Without a valid θ (first iteration, or a matrix rebuilt in this iteration) the
+            // correction itself must be an order below the tolerance.
+            let theta = if prev.is_finite() && !built_now { norm / prev } else { f64::NAN };
+            if theta.is_nan() {
+                if norm <= 0.1 {
+                    converged = true;
+                }
+            } else {
+                max_theta = max_theta.max(theta);
+                if theta < 1.0 && theta / (1.0 - theta) * norm <= 1.0 {
+                    converged = true;
+                } else if theta > self.opts.refresh_contraction {
+                    // Slow contraction: rebuild the matrix at the next iterate.
+                    refresh = true;
+                }
             }
-            // Slow contraction: rebuild the matrix at the next iterate, unless it is fresh.
-            if norm > self.opts.refresh_contraction * prev && !built_now {
-                refresh = true;
+            if converged {
+                break;
             }
             prev = norm;
         }
         self.stats.iterations += iterations;
-        if !(norm <= 1.0) {
+        if !converged {
             self.refresh_next = true;
             return Err(SolverError::NewtonFailure {
                 time: t1,
@@ -350,10 +408,11 @@ impl<'m> GeneralizedAlpha<'m> {
                 hint: HINT_STEP,
             });
         }
-        self.refresh_next = iterations > self.opts.refresh_iterations;
+        self.refresh_next =
+            iterations > self.opts.refresh_iterations || max_theta > self.opts.refresh_contraction;
         self.poses = mech.retract(&self.poses, &dq);
         self.v = v1;
-        self.vdot = vdot1;
+        self.previous = Some((std::mem::replace(&mut self.vdot, vdot1), self.lambda.clone()));
         self.a = a1;
         self.lambda = lam;
         self.z = z1;
