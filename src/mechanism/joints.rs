@@ -176,12 +176,15 @@ impl Rows<'_> {
     /// J[row] += sign (cvᵀ jac_v + cwᵀ jac_w) of `k`.
     fn add_jac(&mut self, k: &Kin, cv: &Vector3<f64>, cw: &Vector3<f64>, sign: f64) {
         if let Some((_, off)) = k.body {
-            for j in 0..k.jac_v.ncols() {
-                let mut s = 0.0;
-                for i in 0..3 {
-                    s += cv[i] * k.jac_v[(i, j)] + cw[i] * k.jac_w[(i, j)];
-                }
-                self.ev.jac[(self.row, off + j)] += sign * s;
+            // Column-major slices: this is the innermost loop of every constraint evaluation.
+            let nc = self.ev.jac.nrows();
+            let row = self.row;
+            let jv = k.jac_v.as_slice();
+            let jw = k.jac_w.as_slice();
+            let out = self.ev.jac.as_mut_slice();
+            for (j, (v, w)) in jv.chunks_exact(3).zip(jw.chunks_exact(3)).enumerate() {
+                let s = cv[0] * v[0] + cv[1] * v[1] + cv[2] * v[2] + cw[0] * w[0] + cw[1] * w[1] + cw[2] * w[2];
+                out[(off + j) * nc + row] += sign * s;
             }
         }
     }
