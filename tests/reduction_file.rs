@@ -65,6 +65,7 @@ fn body() -> ReducedBody {
             displacement: fill(3 * nodes.len(), n_p, 11.0),
             temperature: fill(nodes.len(), n_t, 12.0),
             mean_temperature: DVector::from_vec(vec![0.7, 0.3]),
+            surface: vec![vec![0, 1, 2]],
         },
     }
 }

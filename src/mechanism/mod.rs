@@ -12,6 +12,7 @@
 mod joints;
 mod slider_crank;
 mod thermal;
+pub mod monolithic;
 
 pub use joints::{AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, RotationalDriver};
 pub use slider_crank::{CRANK, ROD, SLIDER, slider_crank};

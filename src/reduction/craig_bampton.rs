@@ -299,6 +299,7 @@ pub fn reduce(
             displacement: phi_nodal,
             temperature: b_tt,
             mean_temperature: mean_t,
+            surface: fe::boundary_faces(&mesh).iter().map(cyclic_face).collect(),
         },
     };
     lap(Stage::ReducedMatrices, &mut times, &mut clock);
@@ -323,6 +324,17 @@ struct Patch {
     index: usize,
     nodes: Vec<usize>,
     faces: Vec<Face>,
+}
+
+/// A face's nodes in cyclic order around its boundary (Gmsh lists quadratic faces'
+/// corners first, then the mid-side nodes).
+fn cyclic_face(face: &Face) -> Vec<usize> {
+    let n = &face.nodes;
+    match face.kind {
+        fe::FaceKind::Tri3 | fe::FaceKind::Quad4 => n.clone(),
+        fe::FaceKind::Tri6 => vec![n[0], n[3], n[1], n[4], n[2], n[5]],
+        fe::FaceKind::Quad8 => vec![n[0], n[4], n[1], n[5], n[2], n[6], n[3], n[7]],
+    }
 }
 
 fn centroid(mesh: &Mesh, nodes: &[usize]) -> Vector3<f64> {

@@ -133,4 +133,7 @@ pub struct FieldRows {
     pub temperature: DMatrix<f64>,
     /// Capacity-weighted mean temperature rise = `mean_temperature · p_T`.
     pub mean_temperature: DVector<f64>,
+    /// Boundary faces as polygons of node indices in cyclic order (quadratic faces list
+    /// corner and mid-side nodes around the boundary), for contour pictures.
+    pub surface: Vec<Vec<usize>>,
 }

@@ -199,6 +199,7 @@ pub fn build(spec: Spec) -> Synth {
         displacement: phi.clone(),
         temperature: rng.mat(n, n_t, 1.0),
         mean_temperature: DVector::from_vec(rng.vec(n_t, 0.5)),
+        surface: Vec::new(),
     };
     let rb = ReducedBody {
         name: "synthetic".into(),

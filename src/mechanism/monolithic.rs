@@ -1,0 +1,181 @@
+//! The monolithic run of a scene: the reduced flexible body as the connecting rod of the
+//! scene's mechanism, its reduced heat equation driven by the scene's patch signals, all
+//! integrated as one constrained system, and sampled into the named quantities that
+//! `simulate`, `check` and `study` compare.
+
+use super::slider_crank::{ROD, SLIDER, slider_crank};
+use super::{FirstOrder, Mechanism, MechanismError};
+use crate::body::{FlexibleBody, ThermalInputs, ThermalModel};
+use crate::reduction::{PatchKind, ReducedBody};
+use crate::scene::{MechanismSpec, PatchLoad, Scene, Signal};
+use crate::solver::{GeneralizedAlpha, SolverError, SolverOptions};
+use nalgebra::{DMatrix, Vector3};
+
+/// Why a monolithic run could not be set up or completed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("scene `{0}` has no mechanism; `simulate` needs one (use the FMU for a free body)")]
+    NoMechanism(String),
+    #[error("the reduced body does not match the scene: {0}")]
+    Mismatch(String),
+    #[error(transparent)]
+    Mechanism(#[from] MechanismError),
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+}
+
+/// The reduced heat equation of the rod with its inputs scheduled by the scene's signals
+/// (prescribed patch temperatures, heat fluxes, ambient temperatures).
+pub struct ScheduledThermal {
+    model: ThermalModel,
+    /// One entry per reduced patch, in order: its kind, signal (absolute K or W/m²) and
+    /// its interface coordinates in p_T.
+    signals: Vec<(PatchKind, Signal, Vec<usize>)>,
+    reference_temperature: f64,
+}
+
+impl ScheduledThermal {
+    /// Pair the body's thermal model with the scene's patch signals.
+    pub fn new(scene: &Scene, rb: &ReducedBody) -> Result<ScheduledThermal, RunError> {
+        let model = ThermalModel::new(rb).map_err(|e| RunError::Mismatch(e.to_string()))?;
+        let mut signals = Vec::new();
+        for p in &rb.patches {
+            let spec = scene
+                .body
+                .patches
+                .iter()
+                .find(|s| s.name == p.name)
+                .ok_or_else(|| RunError::Mismatch(format!("patch `{}` is not in the scene", p.name)))?;
+            let signal = match &spec.load {
+                PatchLoad::Temperature { temperature } => temperature.clone(),
+                PatchLoad::HeatFlux { flux } => flux.clone(),
+                PatchLoad::Convection { ambient, .. } => ambient.clone(),
+            };
+            signals.push((p.kind, signal, p.coordinates.clone()));
+        }
+        Ok(ScheduledThermal { model, signals, reference_temperature: rb.material.reference_temperature })
+    }
+
+    /// The heat-equation inputs at time t.
+    pub fn inputs(&self, t: f64) -> ThermalInputs {
+        let mut u = ThermalInputs::default();
+        let t_ref = self.reference_temperature;
+        for (kind, signal, _) in &self.signals {
+            let v = signal.at(t);
+            match kind {
+                PatchKind::Temperature => u.patch_temperature_rise.push(v - t_ref),
+                PatchKind::HeatFlux => u.flux.push(v),
+                PatchKind::Convection => u.ambient_rise.push(v - t_ref),
+            }
+        }
+        u
+    }
+
+    /// The state z at t = 0 for a body at T_ref except for the prescribed patches.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let mut p_t0 = vec![0.0; self.model.n_t()];
+        for (kind, signal, coords) in &self.signals {
+            if *kind == PatchKind::Temperature {
+                for &c in coords {
+                    p_t0[c] = signal.at(0.0) - self.reference_temperature;
+                }
+            }
+        }
+        // Only an inconsistent body fails here, and `new` already checked it against the
+        // model; fall back to the zero state rather than panic.
+        self.model
+            .initial_state(&p_t0)
+            .map(|z| z.as_slice().to_vec())
+            .unwrap_or_else(|_| vec![0.0; self.model.n_states()])
+    }
+
+    /// The thermal model.
+    pub fn model(&self) -> &ThermalModel {
+        &self.model
+    }
+}
+
+impl FirstOrder for ScheduledThermal {
+    fn n(&self) -> usize {
+        self.model.n_states()
+    }
+
+    fn rate(&self, t: f64, z: &[f64], out: &mut [f64]) {
+        match self.model.rate(z, &self.inputs(t)) {
+            Ok(r) => out.copy_from_slice(r.as_slice()),
+            Err(_) => out.fill(f64::NAN),
+        }
+    }
+
+    fn jacobian(&self) -> DMatrix<f64> {
+        self.model.jacobian().clone()
+    }
+
+    fn p_t(&self, t: f64, z: &[f64]) -> Vec<f64> {
+        match self.model.p_t(z, &self.inputs(t)) {
+            Ok(p) => p.as_slice().to_vec(),
+            Err(_) => vec![f64::NAN; self.model.n_t()],
+        }
+    }
+}
+
+/// A scene ready to run: its mechanism and, for outputs, the rod.
+pub struct SceneModel {
+    pub mechanism: Mechanism,
+    /// The rod (a copy of the one inside the mechanism), for output quantities.
+    pub rod: FlexibleBody,
+    /// Crank speed, rad/s.
+    pub crank_speed: f64,
+    /// T_ref of the rod, K.
+    pub reference_temperature: f64,
+}
+
+/// Build the scene's mechanism around the reduced rod.
+pub fn build(scene: &Scene, rb: &ReducedBody) -> Result<SceneModel, RunError> {
+    let spec = scene.mechanism.as_ref().ok_or_else(|| RunError::NoMechanism(scene.name.clone()))?;
+    let MechanismSpec::SliderCrank { crank_speed, .. } = *spec;
+    let rod = FlexibleBody::try_new(rb).map_err(|e| RunError::Mismatch(e.to_string()))?;
+    let gravity = match (rb.effects.gravity, scene.loads.gravity) {
+        (true, Some(g)) => Vector3::from(g),
+        _ => Vector3::zeros(),
+    };
+    let mut mechanism = slider_crank(spec, Box::new(rod.clone()), gravity)?;
+    if rb.effects.heat_conduction && rb.n_t > 0 {
+        let thermal = ScheduledThermal::new(scene, rb)?;
+        let z0 = thermal.initial_state();
+        mechanism.attach_first_order(ROD, Box::new(thermal), z0)?;
+        mechanism.make_consistent(1e-12)?;
+    }
+    Ok(SceneModel { mechanism, rod, crank_speed, reference_temperature: rb.material.reference_temperature })
+}
+
+/// The named quantities of one sample, in column order.
+pub const QUANTITIES: [&str; 8] = [
+    "time",
+    "crank_angle",
+    "slider_position",
+    "rod_midspan_deflection_y",
+    "rod_midspan_deflection_z",
+    "rod_elongation",
+    "rod_T_max",
+    "rod_T_mean",
+];
+
+/// Sample the named quantities ([`QUANTITIES`]) of the current solver state.
+pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {
+    let t = solver.time();
+    let rod_cfg = solver.config(ROD);
+    let slider = solver.config(SLIDER);
+    let [dy, dz] = model.rod.midspan_deflection(&rod_cfg);
+    let (t_max, t_mean) = if model.rod.n_t() > 0 {
+        model.rod.temperature_summary(rod_cfg.p_t)
+    } else {
+        (model.reference_temperature, model.reference_temperature)
+    };
+    [t, model.crank_speed * t, slider.r.x, dy, dz, model.rod.elongation(&rod_cfg), t_max, t_mean]
+}
+
+/// Create the scene's integrator (generalized-α with the scene's step and ρ∞).
+pub fn solver<'m>(scene: &Scene, model: &'m SceneModel) -> Result<GeneralizedAlpha<'m>, RunError> {
+    Ok(GeneralizedAlpha::new(&model.mechanism, scene.solver.step, scene.solver.rho_inf, SolverOptions::default())?)
+}
