@@ -1,0 +1,43 @@
+//! Build script: regenerate the C header include/thermoflex.h from the crate's C ABI with
+//! cbindgen (over the ABI source files listed in `ABI_SOURCES`), writing it only when its content changes (so the build does not loop).
+//! tests/fmi_header.rs checks that the committed header is current.
+
+use std::path::PathBuf;
+
+/// The source files that hold the crate's C ABI (add a C-library module here).
+pub const ABI_SOURCES: &[&str] = &["src/fmi/fmi2.rs"];
+
+fn main() {
+    for src in ABI_SOURCES {
+        println!("cargo:rerun-if-changed={src}");
+    }
+    println!("cargo:rerun-if-changed=cbindgen.toml");
+    let dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
+    let config = match cbindgen::Config::from_file(dir.join("cbindgen.toml")) {
+        Ok(c) => c,
+        Err(e) => {
+            println!("cargo:warning=cbindgen.toml: {e}");
+            return;
+        }
+    };
+    let mut builder = cbindgen::Builder::new().with_config(config);
+    for src in ABI_SOURCES {
+        builder = builder.with_src(dir.join(src));
+    }
+    let bindings = match builder.generate() {
+        Ok(b) => b,
+        Err(e) => {
+            // A half-edited source must not fail the build here; the compiler reports it.
+            println!("cargo:warning=cbindgen could not generate the header: {e}");
+            return;
+        }
+    };
+    let mut text = Vec::new();
+    bindings.write(&mut text);
+    let header = dir.join("include").join("thermoflex.h");
+    if std::fs::read(&header).ok().as_deref() != Some(text.as_slice()) {
+        if let Err(e) = std::fs::create_dir_all(dir.join("include")).and_then(|_| std::fs::write(&header, &text)) {
+            println!("cargo:warning={}: {e}", header.display());
+        }
+    }
+}

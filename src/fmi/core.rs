@@ -1,0 +1,829 @@
+//! The model core of the FMI unit: per-instance state, the variable table, the free-body ODE,
+//! the Co-Simulation integrator and FMU-state snapshots — everything the FMI ABI needs, with
+//! no FMI types, so that `fmi2.rs` (and later `fmi3.rs`) stays a thin layer over it (like the
+//! FMI reference FMUs keep `fmi2Functions.c` thin over `model.c`).
+//!
+//! It works over any [`Body`]; nothing here depends on which body it is.
+//!
+//! # State layout
+//! `x = (R (3), θ (4), p_f (n_f), Ṙ (3), ω̄ (3), ṗ_f (n_f))`, with `θ` the Euler parameters
+//! (scalar first) rotating body to global and `ω̄` in body axes. The ODE is
+//! `Ṙ`, `θ̇ = ½ θ ⊗ (0, ω̄)`, `ṗ_f`, and `v̇ = M⁻¹ (h + Σ_k (J_v,kᵀ F_k + J_w,kᵀ M_k))`
+//! for the force `F_k` and moment `M_k` inputs (global) at marker `k`.
+//!
+//! **Thermal extension point.** The reduced heat equation `C̄_TT ż + K̄_TT z = Q̄(u)` adds
+//! `n_z` first-order states. They go at the *end* of `x` (after the mechanical velocities),
+//! so mechanical state indices never move; their inputs (patch temperatures, heat fluxes,
+//! ambient temperature) are appended after the marker loads, their outputs after the
+//! marker kinematics, their start values after the mechanical start values. Every place
+//! that has to change is marked `THERMAL EXTENSION POINT`.
+//!
+//! # Value references
+//! Value reference = index into [`Model::variables`], blocks in this order: states,
+//! derivatives, parameters, inputs, outputs. All variables are Real.
+
+use crate::body::{Body, Config};
+use nalgebra::{DMatrix, DVector, Quaternion, UnitQuaternion, Vector3};
+
+/// Causality of a variable (FMI vocabulary, kept free of FMI types).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+    Local,
+}
+
+/// Variability of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Continuous,
+}
+
+/// How a variable's initial value is determined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+/// Where a variable's value lives in the model state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// Continuous state `x[i]`.
+    State(usize),
+    /// Its derivative `ẋ[i]`.
+    Derivative(usize),
+    /// Parameter `parameters[i]` (see [`Layout`] for the parameter layout).
+    Parameter(usize),
+    /// Input `inputs[i]`.
+    Input(usize),
+    /// Output `i` (computed from the states).
+    Output(usize),
+}
+
+/// One (Real) variable of the model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None` where FMI forbids the attribute (inputs).
+    pub initial: Option<Initial>,
+    pub start: Option<f64>,
+    pub nominal: Option<f64>,
+    pub description: String,
+    pub unit: Option<&'static str>,
+    pub slot: Slot,
+}
+
+/// What an unknown (derivative or output) structurally depends on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Dep {
+    State(usize),
+    Input(usize),
+    Parameter(usize),
+}
+
+/// Sizes and offsets of the state, parameter, input and output vectors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// Structural coordinates p_f.
+    pub n_f: usize,
+    /// Markers (interfaces), each with force/moment inputs and kinematic outputs.
+    pub n_markers: usize,
+    // THERMAL EXTENSION POINT: add `n_z` (thermal states) and the patch input counts here.
+}
+
+/// Outputs per marker: position (3), velocity (3), rotation matrix (9), angular velocity (3).
+pub const OUTPUTS_PER_MARKER: usize = 18;
+/// Inputs per marker: force (3), moment (3).
+pub const INPUTS_PER_MARKER: usize = 6;
+
+impl Layout {
+    /// Position-level mechanical states: R, θ, p_f.
+    pub fn n_q(&self) -> usize {
+        7 + self.n_f
+    }
+    /// Generalized velocities: Ṙ, ω̄, ṗ_f.
+    pub fn n_v(&self) -> usize {
+        6 + self.n_f
+    }
+    /// All continuous states.
+    pub fn n_x(&self) -> usize {
+        // THERMAL EXTENSION POINT: + n_z.
+        self.n_q() + self.n_v()
+    }
+    /// Index of the first velocity state (Ṙ₁).
+    pub fn v0(&self) -> usize {
+        self.n_q()
+    }
+    /// Parameter index of the gravity vector (after the n_x start values).
+    pub fn p_gravity(&self) -> usize {
+        self.n_x()
+    }
+    /// Parameter index of the Co-Simulation internal step.
+    pub fn p_step(&self) -> usize {
+        self.n_x() + 3
+    }
+    pub fn n_parameters(&self) -> usize {
+        // THERMAL EXTENSION POINT: + thermal parameters (e.g. initial temperature).
+        self.n_x() + 4
+    }
+    pub fn n_inputs(&self) -> usize {
+        // THERMAL EXTENSION POINT: + patch temperatures, heat fluxes, ambient temperatures.
+        INPUTS_PER_MARKER * self.n_markers
+    }
+    pub fn n_outputs(&self) -> usize {
+        // THERMAL EXTENSION POINT: + temperature outputs.
+        OUTPUTS_PER_MARKER * self.n_markers
+    }
+}
+
+/// Characteristic magnitudes behind the state nominals (fmpy turns a nominal into an
+/// absolute tolerance, nominal × rtol).
+pub mod nominal {
+    /// Reference position: a mechanism of decimetre size.
+    pub const POSITION: f64 = 0.1;
+    /// Euler parameters are of unit size.
+    pub const EULER: f64 = 1.0;
+    /// Reference translational speed, m/s.
+    pub const SPEED: f64 = 1.0;
+    /// Reference angular speed, rad/s (a crank at about 1000 rpm).
+    pub const ANGULAR_SPEED: f64 = 100.0;
+    /// Characteristic elastic displacement amplitude, m (0.1 mm).
+    pub const DISPLACEMENT: f64 = 1e-4;
+}
+
+/// The mutable per-instance state: everything an FMU state snapshot has to hold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelState {
+    pub time: f64,
+    pub x: Vec<f64>,
+    pub parameters: Vec<f64>,
+    pub inputs: Vec<f64>,
+}
+
+const STATE_MAGIC: &[u8; 8] = b"TFXSTAT1";
+
+impl ModelState {
+    /// Serialize: magic, four u64 lengths (1, n_x, n_par, n_in), then the f64s (little endian).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut b = Vec::with_capacity(8 + 32 + 8 * (1 + self.x.len() + self.parameters.len() + self.inputs.len()));
+        b.extend_from_slice(STATE_MAGIC);
+        for n in [1, self.x.len(), self.parameters.len(), self.inputs.len()] {
+            b.extend_from_slice(&(n as u64).to_le_bytes());
+        }
+        for v in std::iter::once(&self.time).chain(&self.x).chain(&self.parameters).chain(&self.inputs) {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+        b
+    }
+
+    /// Deserialize a state written by [`ModelState::to_bytes`] for a model with `layout`.
+    pub fn from_bytes(bytes: &[u8], layout: &Layout) -> Result<ModelState, String> {
+        if bytes.len() < 40 || &bytes[..8] != STATE_MAGIC {
+            return Err("serialized FMU state: not a thermoflex state (bad header)".into());
+        }
+        let n = |i: usize| u64::from_le_bytes(bytes[8 + 8 * i..16 + 8 * i].try_into().unwrap_or([0; 8])) as usize;
+        let want = [1, layout.n_x(), layout.n_parameters(), layout.n_inputs()];
+        let got = [n(0), n(1), n(2), n(3)];
+        if got != want {
+            return Err(format!("serialized FMU state: sizes {got:?} do not match this model's {want:?}"));
+        }
+        let total: usize = want.iter().sum();
+        if bytes.len() != 40 + 8 * total {
+            return Err(format!("serialized FMU state: {} bytes, expected {}", bytes.len(), 40 + 8 * total));
+        }
+        let vals: Vec<f64> = bytes[40..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect();
+        let (t, rest) = vals.split_at(1);
+        let (x, rest) = rest.split_at(want[1]);
+        let (p, u) = rest.split_at(want[2]);
+        Ok(ModelState { time: t[0], x: x.to_vec(), parameters: p.to_vec(), inputs: u.to_vec() })
+    }
+}
+
+/// The model: a body, its variable table and the per-instance state.
+pub struct Model {
+    body: Box<dyn Body>,
+    layout: Layout,
+    variables: Vec<Variable>,
+    nominals: Vec<f64>,
+    initial: ModelState,
+    state: ModelState,
+}
+
+/// 1-based index suffix for structured variable names.
+fn idx(name: &str, i: usize) -> String {
+    format!("{name}[{}]", i + 1)
+}
+
+impl Model {
+    /// Build the model over `body`: variable table, nominals and the start state.
+    pub fn new(body: Box<dyn Body>) -> Result<Model, String> {
+        let layout = Layout { n_f: body.n_f(), n_markers: body.n_markers() };
+        if body.n_vel() != layout.n_v() {
+            return Err(format!("body has n_vel = {} but n_f = {} (expected 6 + n_f)", body.n_vel(), layout.n_f));
+        }
+        let nominals = state_nominals(body.as_ref(), &layout)?;
+        let variables = variable_table(&layout, &nominals);
+        let mut parameters = vec![0.0; layout.n_parameters()];
+        for v in &variables {
+            if let (Slot::Parameter(p), Some(s)) = (v.slot, v.start) {
+                parameters[p] = s;
+            }
+        }
+        let mut initial = ModelState {
+            time: 0.0,
+            x: vec![0.0; layout.n_x()],
+            parameters,
+            inputs: vec![0.0; layout.n_inputs()],
+        };
+        initial.x = start_states(&layout, &initial.parameters);
+        Ok(Model { body, layout, variables, nominals, state: initial.clone(), initial })
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+    pub fn body(&self) -> &dyn Body {
+        self.body.as_ref()
+    }
+    /// The variable table; `variables()[vr]` has value reference `vr`.
+    pub fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+    pub fn variable(&self, vr: u32) -> Option<&Variable> {
+        self.variables.get(vr as usize)
+    }
+    pub fn n_states(&self) -> usize {
+        self.layout.n_x()
+    }
+    /// Nominal values of the continuous states (all positive).
+    pub fn nominals(&self) -> &[f64] {
+        &self.nominals
+    }
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+    pub fn set_time(&mut self, t: f64) {
+        self.state.time = t;
+    }
+    pub fn states(&self) -> &[f64] {
+        &self.state.x
+    }
+    pub fn set_states(&mut self, x: &[f64]) -> Result<(), String> {
+        if x.len() != self.layout.n_x() {
+            return Err(format!("{} states given, the model has {}", x.len(), self.layout.n_x()));
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {} ({}) is not finite: {}", i, self.variables[i].name, x[i]));
+        }
+        self.state.x.copy_from_slice(x);
+        Ok(())
+    }
+    pub fn inputs(&self) -> &[f64] {
+        &self.state.inputs
+    }
+    pub fn parameters(&self) -> &[f64] {
+        &self.state.parameters
+    }
+    /// The Co-Simulation internal step, s.
+    pub fn internal_step(&self) -> f64 {
+        self.state.parameters[self.layout.p_step()]
+    }
+    pub fn gravity(&self) -> Vector3<f64> {
+        let g = self.layout.p_gravity();
+        Vector3::from_column_slice(&self.state.parameters[g..g + 3])
+    }
+
+    /// Back to the state right after construction (start values of all variables).
+    pub fn reset(&mut self) {
+        self.state = self.initial.clone();
+    }
+    pub fn snapshot(&self) -> ModelState {
+        self.state.clone()
+    }
+    pub fn restore(&mut self, s: &ModelState) -> Result<(), String> {
+        let l = &self.layout;
+        if s.x.len() != l.n_x() || s.parameters.len() != l.n_parameters() || s.inputs.len() != l.n_inputs() {
+            return Err("FMU state belongs to a model of another size".into());
+        }
+        self.state = s.clone();
+        Ok(())
+    }
+
+    /// Recompute the states from their start parameters (initialization), normalising θ
+    /// when it is not zero. [`Model::check_start`] rejects a zero θ.
+    pub fn apply_start_values(&mut self) {
+        self.state.x = start_states(&self.layout, &self.state.parameters);
+    }
+    /// Check the start values are a valid configuration.
+    pub fn check_start(&self) -> Result<(), String> {
+        let p = &self.state.parameters;
+        let n = (p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]).sqrt();
+        if !(n > 1e-12) {
+            return Err("theta0 (the initial Euler parameters) is zero: no orientation".into());
+        }
+        Ok(())
+    }
+
+    /// The value of a variable (derivatives and outputs are computed from the states).
+    pub fn get_real(&self, vr: u32) -> Result<f64, String> {
+        let mut out = [0.0];
+        self.get_reals(&[vr], &mut out)?;
+        Ok(out[0])
+    }
+
+    /// Values of several variables; derivatives and outputs are evaluated once per call.
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        let mut der: Option<Vec<f64>> = None;
+        let mut outs: Option<Vec<f64>> = None;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let var = self.variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            out[k] = match var.slot {
+                Slot::State(i) => self.state.x[i],
+                Slot::Parameter(i) => self.state.parameters[i],
+                Slot::Input(i) => self.state.inputs[i],
+                Slot::Derivative(i) => {
+                    if der.is_none() {
+                        let mut d = vec![0.0; self.layout.n_x()];
+                        self.derivatives(&mut d)?;
+                        der = Some(d);
+                    }
+                    der.as_ref().map_or(0.0, |d| d[i])
+                }
+                Slot::Output(i) => {
+                    if outs.is_none() {
+                        outs = Some(self.outputs_of(&self.state.x));
+                    }
+                    outs.as_ref().map_or(0.0, |o| o[i])
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// Set a parameter or input (the FMI layer decides *when* a variable may be set).
+    pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let layout = self.layout;
+        let var = self.variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if !value.is_finite() {
+            return Err(format!("{} = {value}: not a finite number", var.name));
+        }
+        match var.slot {
+            Slot::Parameter(p) => {
+                if p == layout.p_step() && !(value > 0.0) {
+                    return Err(format!("{} = {value}: the internal step must be positive", var.name));
+                }
+                self.state.parameters[p] = value;
+            }
+            Slot::Input(i) => self.state.inputs[i] = value,
+            _ => return Err(format!("{} is not settable (it is computed by the model)", var.name)),
+        }
+        Ok(())
+    }
+
+    /// Configuration view of a state vector.
+    fn config<'a>(&self, x: &'a [f64]) -> Config<'a> {
+        let l = &self.layout;
+        let v0 = l.v0();
+        Config {
+            r: Vector3::new(x[0], x[1], x[2]),
+            rot: UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6])),
+            p_f: &x[7..7 + l.n_f],
+            // THERMAL EXTENSION POINT: p_T from the thermal states z and the prescribed patch
+            // temperature inputs.
+            p_t: &[],
+            r_dot: Vector3::new(x[v0], x[v0 + 1], x[v0 + 2]),
+            omega: Vector3::new(x[v0 + 3], x[v0 + 4], x[v0 + 5]),
+            p_f_dot: &x[v0 + 6..v0 + 6 + l.n_f],
+        }
+    }
+
+    /// ẋ at the current time, states and inputs.
+    pub fn derivatives(&self, out: &mut [f64]) -> Result<(), String> {
+        self.derivatives_of(&self.state.x, &self.state.inputs, out)
+    }
+
+    /// ẋ = f(x, u) for any state vector `x` and inputs `u`.
+    pub fn derivatives_of(&self, x: &[f64], u: &[f64], out: &mut [f64]) -> Result<(), String> {
+        let l = &self.layout;
+        let (n_q, n_v, v0) = (l.n_q(), l.n_v(), l.v0());
+        if out.len() != l.n_x() {
+            return Err(format!("{} derivatives requested, the model has {}", out.len(), l.n_x()));
+        }
+        // Kinematic rows: Ṙ, θ̇ = ½ θ ⊗ (0, ω̄) (with the unnormalised θ, whose norm the exact
+        // flow conserves), ṗ_f.
+        out[0..3].copy_from_slice(&x[v0..v0 + 3]);
+        let theta = Quaternion::new(x[3], x[4], x[5], x[6]);
+        let theta_dot = theta * Quaternion::new(0.0, x[v0 + 3], x[v0 + 4], x[v0 + 5]) * 0.5;
+        out[3] = theta_dot.w;
+        out[4] = theta_dot.i;
+        out[5] = theta_dot.j;
+        out[6] = theta_dot.k;
+        out[7..n_q].copy_from_slice(&x[v0 + 6..v0 + n_v]);
+        // Dynamic rows: M v̇ = h + Σ_k (J_v,kᵀ F_k + J_w,kᵀ M_k).
+        let c = self.config(x);
+        let m = self.body.mass_matrix(&c);
+        let mut rhs = self.body.forces(&c, &self.gravity());
+        for k in 0..l.n_markers {
+            let f = &u[INPUTS_PER_MARKER * k..INPUTS_PER_MARKER * (k + 1)];
+            if f.iter().all(|v| *v == 0.0) {
+                continue;
+            }
+            let mk = self.body.marker(k, &c);
+            rhs += mk.jac_v.transpose() * Vector3::new(f[0], f[1], f[2]);
+            rhs += mk.jac_w.transpose() * Vector3::new(f[3], f[4], f[5]);
+        }
+        let acc = solve_spd(m, rhs).ok_or_else(|| format!("mass matrix singular at t = {}", self.state.time))?;
+        out[v0..v0 + n_v].copy_from_slice(acc.as_slice());
+        // THERMAL EXTENSION POINT: ż = C̄⁻¹ (Q̄(u) − K̄ z) rows after the mechanical ones.
+        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+            return Err(format!("derivative of {} is not finite at t = {}", self.variables[i].name, self.state.time));
+        }
+        Ok(())
+    }
+
+    /// All outputs for a state vector: per marker position, velocity, rotation matrix
+    /// (marker → global, row-major) and angular velocity (global).
+    pub fn outputs_of(&self, x: &[f64]) -> Vec<f64> {
+        let c = self.config(x);
+        let mut o = Vec::with_capacity(self.layout.n_outputs());
+        for k in 0..self.layout.n_markers {
+            let mk = self.body.marker(k, &c);
+            o.extend(mk.position.iter());
+            o.extend(mk.velocity.iter());
+            for i in 0..3 {
+                for j in 0..3 {
+                    o.push(mk.rotation[(i, j)]);
+                }
+            }
+            o.extend(mk.angular_velocity.iter());
+        }
+        // THERMAL EXTENSION POINT: temperature outputs.
+        o
+    }
+
+    /// Structural dependencies of the derivative of state `i` (conservative where the body
+    /// does not say: a body may couple everything).
+    pub fn derivative_deps(&self, i: usize) -> Vec<Dep> {
+        let l = &self.layout;
+        let v0 = l.v0();
+        if i < 3 {
+            vec![Dep::State(v0 + i)]
+        } else if i < 7 {
+            (3..7).chain(v0 + 3..v0 + 6).map(Dep::State).collect()
+        } else if i < l.n_q() {
+            vec![Dep::State(v0 + 6 + (i - 7))]
+        } else {
+            // v̇: every state, every input, and gravity.
+            let mut d: Vec<Dep> = (0..l.n_x()).map(Dep::State).collect();
+            d.extend((0..l.n_inputs()).map(Dep::Input));
+            d.extend((l.p_gravity()..l.p_gravity() + 3).map(Dep::Parameter));
+            d
+        }
+    }
+
+    /// Structural dependencies of output `o`: states only (no direct feedthrough from the
+    /// load inputs, so an external loop has no algebraic loop). Position and rotation
+    /// depend on the position-level states, velocities on all mechanical states.
+    pub fn output_deps(&self, o: usize) -> Vec<Dep> {
+        let l = &self.layout;
+        let within = o % OUTPUTS_PER_MARKER;
+        let position_level = (0..3).contains(&within) || (6..15).contains(&within);
+        let n = if position_level { l.n_q() } else { l.n_q() + l.n_v() };
+        (0..n).map(Dep::State).collect()
+    }
+
+    /// The start parameters that determine state `i` at initialization.
+    pub fn start_parameters_of_state(&self, i: usize) -> Vec<usize> {
+        if (3..7).contains(&i) { (3..7).collect() } else { vec![i] }
+    }
+
+    /// Directional derivative Σ_j ∂unknown/∂known_j · dv_j of derivatives/outputs with
+    /// respect to states/inputs, by central differences (error O(ε²) relative to the
+    /// nominal scale, ε = 1e-6).
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        let mut scale: f64 = 0.0;
+        for (&vr, &d) in knowns.iter().zip(dv) {
+            let var = self.variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            if !matches!(var.slot, Slot::State(_) | Slot::Input(_)) {
+                return Err(format!("{}: directional derivatives are with respect to states and inputs only", var.name));
+            }
+            if !d.is_finite() {
+                return Err(format!("seed for {} is not finite", var.name));
+            }
+            scale = scale.max(d.abs() / var.nominal.unwrap_or(1.0));
+        }
+        for &vr in unknowns {
+            let var = self.variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            if !matches!(var.slot, Slot::Derivative(_) | Slot::Output(_)) {
+                return Err(format!("{}: directional derivatives are of derivatives and outputs only", var.name));
+            }
+        }
+        if scale == 0.0 {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            return Ok(());
+        }
+        let eps = 1e-6 / scale;
+        let saved = self.state.clone();
+        let mut plus = vec![0.0; unknowns.len()];
+        let mut minus = vec![0.0; unknowns.len()];
+        for (sign, buf) in [(1.0, &mut plus), (-1.0, &mut minus)] {
+            for (&vr, &d) in knowns.iter().zip(dv) {
+                match self.variables[vr as usize].slot {
+                    Slot::State(i) => self.state.x[i] += sign * eps * d,
+                    Slot::Input(i) => self.state.inputs[i] += sign * eps * d,
+                    _ => {}
+                }
+            }
+            let r = self.get_reals(unknowns, buf);
+            self.state = saved.clone();
+            r?;
+        }
+        for k in 0..unknowns.len() {
+            out[k] = (plus[k] - minus[k]) / (2.0 * eps);
+        }
+        Ok(())
+    }
+
+    /// Advance from the current time by `h` with the implicit integrator (see
+    /// [`Model::integrate`]); on failure the state is left unchanged.
+    pub fn do_step(&mut self, h: f64) -> Result<(), String> {
+        if !(h >= 0.0) || !h.is_finite() {
+            return Err(format!("communication step {h} is not a non-negative number"));
+        }
+        let saved = self.state.clone();
+        let r = self.integrate(h);
+        if r.is_err() {
+            self.state = saved;
+        }
+        r
+    }
+
+    /// Fixed internal steps of [`Model::internal_step`] with the 2-stage L-stable SDIRK
+    /// (Alexander, order 2, stiffly accurate); the last step is shortened to land exactly
+    /// on t + h. A step whose Newton iteration fails is halved (up to 10 times).
+    fn integrate(&mut self, h: f64) -> Result<(), String> {
+        let t0 = self.state.time;
+        let t_end = t0 + h;
+        let h_int = self.internal_step();
+        let n = ((h / h_int) - 1e-9).ceil().max(0.0) as u64;
+        for k in 0..n {
+            let t = t0 + k as f64 * h_int;
+            let t_next = if k + 1 == n { t_end } else { t0 + (k + 1) as f64 * h_int };
+            self.step_halving(t, t_next - t)?;
+            self.state.time = t_next;
+        }
+        self.state.time = t_end;
+        Ok(())
+    }
+
+    /// One internal step of `dt` from time `t`, split in 2, 4, … equal pieces while Newton
+    /// fails.
+    fn step_halving(&mut self, t: f64, dt: f64) -> Result<(), String> {
+        let start = self.state.x.clone();
+        let mut pieces = 1u32;
+        loop {
+            let sub = dt / pieces as f64;
+            let mut result = Ok(());
+            for _ in 0..pieces {
+                match self.sdirk_step(sub) {
+                    Ok(x) => self.state.x = x,
+                    Err(e) => {
+                        result = Err(e);
+                        break;
+                    }
+                }
+            }
+            match result {
+                Ok(()) => return Ok(()),
+                Err(e) if pieces >= 1024 => {
+                    self.state.x = start;
+                    return Err(format!("implicit integrator: {e} at t = {t} even with step {sub:e}"));
+                }
+                Err(_) => {
+                    self.state.x = start.clone();
+                    pieces *= 2;
+                }
+            }
+        }
+    }
+
+    /// One SDIRK2 step of size `dt` from the current state; returns the new state with θ
+    /// projected back to unit norm.
+    fn sdirk_step(&self, dt: f64) -> Result<Vec<f64>, String> {
+        const GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
+        let n = self.layout.n_x();
+        let x0 = &self.state.x;
+        let u = &self.state.inputs;
+        let jac = self.jacobian(x0)?;
+        let iter = DMatrix::<f64>::identity(n, n) - jac * (dt * GAMMA);
+        let lu = iter.lu();
+        // Stage i solves Y = x0 + dt (known) + dt γ f(Y); K = f(Y).
+        let stage = |known: &DVector<f64>| -> Result<DVector<f64>, String> {
+            let base = DVector::from_column_slice(x0) + known * dt;
+            let mut y = base.clone();
+            let mut f = vec![0.0; n];
+            for _ in 0..12 {
+                self.derivatives_of(y.as_slice(), u, &mut f)?;
+                let fv = DVector::from_column_slice(&f);
+                let g = &y - &base - fv * (dt * GAMMA);
+                let delta = lu.solve(&(-g)).ok_or("singular Newton matrix")?;
+                y += &delta;
+                let conv = (0..n).all(|i| delta[i].abs() <= 1e-10 * (self.nominals[i] + y[i].abs()));
+                if conv {
+                    self.derivatives_of(y.as_slice(), u, &mut f)?;
+                    return Ok(DVector::from_column_slice(&f));
+                }
+            }
+            Err("Newton iteration did not converge".into())
+        };
+        let k1 = stage(&DVector::zeros(n))?;
+        let k2 = stage(&(&k1 * (1.0 - GAMMA)))?;
+        let mut x = DVector::from_column_slice(x0) + (k1 * (1.0 - GAMMA) + k2 * GAMMA) * dt;
+        let norm = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]).sqrt();
+        for i in 3..7 {
+            x[i] /= norm;
+        }
+        Ok(x.as_slice().to_vec())
+    }
+
+    /// ∂f/∂x by forward differences, step √ε · max(|x_j|, nominal_j).
+    fn jacobian(&self, x: &[f64]) -> Result<DMatrix<f64>, String> {
+        let n = x.len();
+        let u = &self.state.inputs;
+        let mut f0 = vec![0.0; n];
+        self.derivatives_of(x, u, &mut f0)?;
+        let mut j = DMatrix::zeros(n, n);
+        let mut xp = x.to_vec();
+        let mut fp = vec![0.0; n];
+        for c in 0..n {
+            let d = f64::EPSILON.sqrt() * x[c].abs().max(self.nominals[c]);
+            xp[c] = x[c] + d;
+            self.derivatives_of(&xp, u, &mut fp)?;
+            xp[c] = x[c];
+            for r in 0..n {
+                j[(r, c)] = (fp[r] - f0[r]) / d;
+            }
+        }
+        Ok(j)
+    }
+}
+
+/// Solve M a = b for a symmetric positive definite M (Cholesky; LU as a fallback).
+fn solve_spd(m: DMatrix<f64>, b: DVector<f64>) -> Option<DVector<f64>> {
+    match m.clone().cholesky() {
+        Some(ch) => Some(ch.solve(&b)),
+        None => m.lu().solve(&b),
+    }
+}
+
+/// States from their start parameters (θ normalised when nonzero).
+fn start_states(layout: &Layout, parameters: &[f64]) -> Vec<f64> {
+    let mut x = parameters[..layout.n_x()].to_vec();
+    let n = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]).sqrt();
+    if n > 1e-12 {
+        for v in &mut x[3..7] {
+            *v /= n;
+        }
+    }
+    x
+}
+
+/// Positive nominals of all states. Modal coordinates: for `p_i` the body's RMS
+/// displacement per unit coordinate is √(M_pp,ii / m), so `p_i` of the characteristic
+/// amplitude δ is δ √(m / M_pp,ii); its rate is that times the mode's frequency
+/// √(K_ii / M_ii), with K_ii = −∂h_i/∂p_i by a finite difference (the reference angular speed
+/// when the mode has no stiffness).
+fn state_nominals(body: &dyn Body, l: &Layout) -> Result<Vec<f64>, String> {
+    let mut nom = vec![0.0; l.n_x()];
+    nom[0..3].fill(nominal::POSITION);
+    nom[3..7].fill(nominal::EULER);
+    let v0 = l.v0();
+    nom[v0..v0 + 3].fill(nominal::SPEED);
+    nom[v0 + 3..v0 + 6].fill(nominal::ANGULAR_SPEED);
+    if l.n_f > 0 {
+        let zeros = vec![0.0; l.n_f];
+        let c = Config {
+            r: Vector3::zeros(),
+            rot: UnitQuaternion::identity(),
+            p_f: &zeros,
+            p_t: &[],
+            r_dot: Vector3::zeros(),
+            omega: Vector3::zeros(),
+            p_f_dot: &zeros,
+        };
+        let m = body.mass_matrix(&c);
+        let h0 = body.forces(&c, &Vector3::zeros());
+        let mass = body.mass();
+        for i in 0..l.n_f {
+            let m_ii = m[(6 + i, 6 + i)];
+            if !(m_ii > 0.0) || !(mass > 0.0) {
+                return Err(format!("body: modal mass of p_f[{}] is {m_ii}, total mass {mass}", i + 1));
+            }
+            let p_nom = nominal::DISPLACEMENT * (mass / m_ii).sqrt();
+            let mut p = zeros.clone();
+            let d = 1e-3 * p_nom;
+            p[i] = d;
+            let cp = Config { p_f: &p, ..c };
+            let k_ii = -(body.forces(&cp, &Vector3::zeros())[6 + i] - h0[6 + i]) / d;
+            let omega = if k_ii > 0.0 && k_ii.is_finite() { (k_ii / m_ii).sqrt() } else { nominal::ANGULAR_SPEED };
+            nom[7 + i] = p_nom;
+            nom[v0 + 6 + i] = p_nom * omega;
+        }
+    }
+    if let Some(i) = nom.iter().position(|v| !(*v > 0.0 && v.is_finite())) {
+        return Err(format!("nominal of state {i} is {} (must be positive)", nom[i]));
+    }
+    Ok(nom)
+}
+
+/// The variable table: states, derivatives, parameters, inputs, outputs (in value-reference
+/// order). Names follow the structured naming convention (modelDescription/README.md).
+fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
+    // (name, unit, description) of each state.
+    let mut states: Vec<(String, &'static str, &'static str, String)> = Vec::new();
+    for i in 0..3 {
+        states.push((idx("R", i), "m", "m/s", format!("frame origin R, global axis {}", i + 1)));
+    }
+    for i in 0..4 {
+        states.push((idx("theta", i), "1", "1/s", format!("Euler parameter θ_{i} (θ_0 scalar), body → global")));
+    }
+    for i in 0..l.n_f {
+        states.push((idx("p_f", i), "1", "1/s", format!("structural coordinate p_f,{}", i + 1)));
+    }
+    for i in 0..3 {
+        states.push((idx("R_dot", i), "m/s", "m/s2", format!("frame velocity Ṙ, global axis {}", i + 1)));
+    }
+    for i in 0..3 {
+        states.push((idx("omega", i), "rad/s", "rad/s2", format!("angular velocity ω̄, body axis {}", i + 1)));
+    }
+    for i in 0..l.n_f {
+        states.push((idx("p_f_dot", i), "1/s", "1/s2", format!("structural velocity ṗ_f,{}", i + 1)));
+    }
+    // THERMAL EXTENSION POINT: thermal states z (after the mechanical velocities).
+    debug_assert_eq!(states.len(), l.n_x());
+
+    let mut vars = Vec::new();
+    let push = |vars: &mut Vec<Variable>, name: String, causality, variability, initial, start, nominal, description: String, unit: Option<&'static str>, slot| {
+        let value_reference = vars.len() as u32;
+        vars.push(Variable { name, value_reference, causality, variability, initial, start, nominal, description, unit, slot });
+    };
+    use Causality::*;
+    use Variability::*;
+    for (i, (name, unit, _, d)) in states.iter().enumerate() {
+        push(&mut vars, name.clone(), Local, Continuous, Some(Initial::Calculated), None, Some(nominals[i]), d.clone(), Some(*unit), Slot::State(i));
+    }
+    for (i, (name, _, dunit, d)) in states.iter().enumerate() {
+        push(&mut vars, format!("der({name})"), Local, Continuous, Some(Initial::Calculated), None, None, format!("derivative of {d}"), Some(*dunit), Slot::Derivative(i));
+    }
+    // Start values of the states, in state order: `R0[1]`, `theta0[1]`, ...
+    for (i, (name, unit, _, d)) in states.iter().enumerate() {
+        let (base, rest) = name.split_once('[').unwrap_or((name.as_str(), ""));
+        let start = if i == 3 { 1.0 } else { 0.0 };
+        push(&mut vars, format!("{base}0[{rest}"), Parameter, Fixed, Some(Initial::Exact), Some(start), None, format!("initial {d}"), Some(*unit), Slot::Parameter(i));
+    }
+    let g = [0.0, 0.0, -9.81];
+    for i in 0..3 {
+        push(&mut vars, idx("g", i), Parameter, Fixed, Some(Initial::Exact), Some(g[i]), None, format!("gravity, global axis {}", i + 1), Some("m/s2"), Slot::Parameter(l.p_gravity() + i));
+    }
+    push(&mut vars, "solver.step".into(), Parameter, Fixed, Some(Initial::Exact), Some(1e-3), None, "Co-Simulation: internal step of the implicit integrator (SDIRK2), s".into(), Some("s"), Slot::Parameter(l.p_step()));
+    // THERMAL EXTENSION POINT: thermal parameters.
+    for k in 0..l.n_markers {
+        for i in 0..3 {
+            push(&mut vars, format!("marker[{}].force[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("force on marker {}, global axis {}", k + 1, i + 1), Some("N"), Slot::Input(INPUTS_PER_MARKER * k + i));
+        }
+        for i in 0..3 {
+            push(&mut vars, format!("marker[{}].moment[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("moment on marker {}, global axis {}", k + 1, i + 1), Some("N.m"), Slot::Input(INPUTS_PER_MARKER * k + 3 + i));
+        }
+    }
+    // THERMAL EXTENSION POINT: patch temperature, heat flux and ambient temperature inputs.
+    for k in 0..l.n_markers {
+        let o = OUTPUTS_PER_MARKER * k;
+        let m = k + 1;
+        let out = |vars: &mut Vec<Variable>, name: String, desc: String, unit, j| {
+            push(vars, name, Output, Continuous, Some(Initial::Calculated), None, None, desc, Some(unit), Slot::Output(o + j));
+        };
+        for i in 0..3 {
+            out(&mut vars, format!("marker[{m}].position[{}]", i + 1), format!("position of marker {m}, global axis {}", i + 1), "m", i);
+        }
+        for i in 0..3 {
+            out(&mut vars, format!("marker[{m}].velocity[{}]", i + 1), format!("velocity of marker {m}, global axis {}", i + 1), "m/s", 3 + i);
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                out(&mut vars, format!("marker[{m}].rotation[{},{}]", i + 1, j + 1), format!("rotation matrix marker {m} → global, row {} column {}", i + 1, j + 1), "1", 6 + 3 * i + j);
+            }
+        }
+        for i in 0..3 {
+            out(&mut vars, format!("marker[{m}].angular_velocity[{}]", i + 1), format!("angular velocity of marker {m}, global axis {}", i + 1), "rad/s", 15 + i);
+        }
+    }
+    // THERMAL EXTENSION POINT: temperature outputs.
+    vars
+}
