@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Build the test FMU and run the Python (fmpy + pytest) FMU tests.
+#   tests/run_python.sh [pytest args...]
+# The virtual environment lives in target/pyvenv (created on first use; fmpy and pytest
+# from PyPI, see tests/python/requirements.txt).
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+venv="$repo/target/pyvenv"
+if [ ! -x "$venv/bin/python" ]; then
+    if ! python3 -m venv "$venv"; then
+        apt-get install -y python3-venv
+        python3 -m venv "$venv"
+    fi
+fi
+if ! "$venv/bin/python" -c "import fmpy, pytest" 2>/dev/null; then
+    "$venv/bin/pip" install -q -r "$repo/tests/python/requirements.txt"
+fi
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+(cd "$repo" && cargo run -q --example make_test_fmu -- "$tmp/thermoflex_test_body.fmu")
+cd "$repo/tests/python"
+THERMOFLEX_TEST_FMU="$tmp/thermoflex_test_body.fmu" "$venv/bin/python" -m pytest -q -p no:cacheprovider "$@"
