@@ -13,31 +13,32 @@ fn main() {
     }
     println!("cargo:rerun-if-changed=cbindgen.toml");
     let dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
-    let config = match cbindgen::Config::from_file(dir.join("cbindgen.toml")) {
-        Ok(c) => c,
-        Err(e) => {
-            println!("cargo:warning=cbindgen.toml: {e}");
-            return;
-        }
-    };
-    let mut builder = cbindgen::Builder::new().with_config(config);
-    for src in ABI_SOURCES {
-        builder = builder.with_src(dir.join(src));
-    }
-    let bindings = match builder.generate() {
-        Ok(b) => b,
+    let text = match generate_header(&dir) {
+        Ok(t) => t,
         Err(e) => {
             // A half-edited source must not fail the build here; the compiler reports it.
-            println!("cargo:warning=cbindgen could not generate the header: {e}");
+            println!("cargo:warning={e}");
             return;
         }
     };
-    let mut text = Vec::new();
-    bindings.write(&mut text);
     let header = dir.join("include").join("thermoflex.h");
     if std::fs::read(&header).ok().as_deref() != Some(text.as_slice()) {
         if let Err(e) = std::fs::create_dir_all(dir.join("include")).and_then(|_| std::fs::write(&header, &text)) {
             println!("cargo:warning={}: {e}", header.display());
         }
     }
+}
+
+/// The header text cbindgen generates from `ABI_SOURCES` with `cbindgen.toml` (also called by
+/// tests/fmi_header.rs, which includes this file).
+pub fn generate_header(dir: &std::path::Path) -> Result<Vec<u8>, String> {
+    let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).map_err(|e| format!("cbindgen.toml: {e}"))?;
+    let mut builder = cbindgen::Builder::new().with_config(config);
+    for src in ABI_SOURCES {
+        builder = builder.with_src(dir.join(src));
+    }
+    let bindings = builder.generate().map_err(|e| format!("cbindgen could not generate the header: {e}"))?;
+    let mut text = Vec::new();
+    bindings.write(&mut text);
+    Ok(text)
 }

@@ -1,5 +1,5 @@
-//! Writes the FMU of the test body (a rigid body with two markers, centre of mass off the
-//! frame origin) so that the Python and C tests have an FMU to load:
+//! Writes the FMU of the test body ([`RigidBodySpec::example`]: a rigid body with two
+//! markers, centre of mass off the frame origin) so that the Python and C tests have an FMU to load:
 //!
 //!     cargo run --example make_test_fmu -- OUT.fmu [LIBRARY.so] [--unpack DIR]
 //!
@@ -8,33 +8,7 @@
 
 use std::path::PathBuf;
 use thermoflex::fmi::package::find_library;
-use thermoflex::fmi::resources::{MarkerSpec, RigidBodySpec, write_rigid_body};
-
-/// The test body (its numbers are repeated in tests/python/conftest.py for the closed forms):
-/// m = 2 kg, centre of mass c̄ = (0.1, 0, 0) m, inertia about it diag(0.01, 0.05, 0.05) kg m²;
-/// marker 1 at the frame origin, marker 2 at (0.3, 0, 0) rotated +90° about x.
-fn test_body() -> RigidBodySpec {
-    let m = 2.0;
-    let c = [0.1, 0.0, 0.0];
-    let j_c = [0.01, 0.05, 0.05];
-    let c2: f64 = c.iter().map(|v| v * v).sum();
-    let mut inertia = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let d = if i == j { 1.0 } else { 0.0 };
-            inertia[i][j] = d * j_c[i] + m * (c2 * d - c[i] * c[j]);
-        }
-    }
-    RigidBodySpec {
-        mass: m,
-        first_moment: [m * c[0], m * c[1], m * c[2]],
-        inertia,
-        markers: vec![
-            MarkerSpec { position: [0.0, 0.0, 0.0], orientation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] },
-            MarkerSpec { position: [0.3, 0.0, 0.0], orientation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]] },
-        ],
-    }
-}
+use thermoflex::fmi::resources::{RigidBodySpec, write_rigid_body};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -62,7 +36,7 @@ fn main() {
     let res = std::env::temp_dir().join(format!("thermoflex-test-body-{}", std::process::id()));
     let run = || -> Result<(), String> {
         std::fs::create_dir_all(&res).map_err(|e| format!("{}: {e}", res.display()))?;
-        write_rigid_body(&res, &test_body())?;
+        write_rigid_body(&res, &RigidBodySpec::example())?;
         thermoflex::fmi::package(&res, &library, "thermoflex_test_body", out).map_err(|e| e.to_string())?;
         if let Some(dir) = &unpack {
             let f = std::fs::File::open(out).map_err(|e| format!("{}: {e}", out.display()))?;

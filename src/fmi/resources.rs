@@ -44,6 +44,27 @@ pub struct RigidBodySpec {
 }
 
 impl RigidBodySpec {
+    /// The example body of the tests and examples (its numbers are repeated in
+    /// tests/python/conftest.py for the closed forms): m = 2 kg, centre of mass
+    /// c̄ = (0.1, 0, 0) m, inertia about it diag(0.01, 0.05, 0.05) kg m²; marker 1 at the
+    /// frame origin, marker 2 at (0.3, 0, 0) rotated +90° about x.
+    pub fn example() -> RigidBodySpec {
+        let m = 2.0;
+        let c = Vector3::new(0.1, 0.0, 0.0);
+        let body = RigidBody::from_com(m, c, Matrix3::from_diagonal(&Vector3::new(0.01, 0.05, 0.05)));
+        let rows = |a: Matrix3<f64>| [[a[(0, 0)], a[(0, 1)], a[(0, 2)]], [a[(1, 0)], a[(1, 1)], a[(1, 2)]], [a[(2, 0)], a[(2, 1)], a[(2, 2)]]];
+        let rot_x90 = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
+        RigidBodySpec {
+            mass: m,
+            first_moment: body.first_moment.into(),
+            inertia: rows(body.inertia),
+            markers: vec![
+                MarkerSpec { position: [0.0; 3], orientation: identity_rows() },
+                MarkerSpec { position: [0.3, 0.0, 0.0], orientation: rows(rot_x90) },
+            ],
+        }
+    }
+
     /// The rigid body it describes, after checking it is physical.
     pub fn to_body(&self) -> Result<RigidBody, String> {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());

@@ -1,0 +1,254 @@
+//! The FMI 2.0 C ABI called directly from Rust: the state machine, argument checks, status
+//! functions, FMU state and instances in several threads. Every illegal call must return
+//! fmi2Error with a logger message naming the function and the state.
+
+use libc::{c_char, c_int, c_void};
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+use thermoflex::fmi::fmi2::*;
+use thermoflex::fmi::resources::{RigidBodySpec, guid, write_rigid_body};
+
+/// Receives the messages. Rust cannot define a C-variadic function, so this takes the one
+/// `%s` argument the FMU always passes explicitly; on the System V x86-64 and AArch64 Linux
+/// ABIs that call is made exactly as a variadic one.
+unsafe extern "C" fn logger(env: *mut c_void, _name: *const c_char, _status: c_int, _cat: *const c_char, _fmt: *const c_char, msg: *const c_char) {
+    let log = unsafe { &*(env as *const Mutex<Vec<String>>) };
+    log.lock().unwrap().push(unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned());
+}
+
+struct Fixture {
+    dir: PathBuf,
+    guid: CString,
+    uri: CString,
+}
+
+impl Fixture {
+    fn new(tag: &str) -> Fixture {
+        let dir = std::env::temp_dir().join(format!("thermoflex-abi-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        write_rigid_body(&dir, &RigidBodySpec::example()).unwrap();
+        let guid = CString::new(guid(&dir).unwrap()).unwrap();
+        let uri = CString::new(format!("file://{}", dir.display()).replace(' ', "%20")).unwrap();
+        Fixture { dir, guid, uri }
+    }
+}
+
+impl Drop for Fixture {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+struct Inst {
+    c: fmi2Component,
+    log: Box<Mutex<Vec<String>>>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Inst {
+    fn new(f: &Fixture, kind: fmi2Type) -> Inst {
+        let log = Box::new(Mutex::new(Vec::new()));
+        // SAFETY: see `logger`.
+        let lg: fmi2CallbackLogger = unsafe { std::mem::transmute(logger as unsafe extern "C" fn(_, _, _, _, _, _)) };
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: lg,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const _ as *mut c_void,
+        });
+        let c = unsafe { fmi2Instantiate(c"abi".as_ptr(), kind, f.guid.as_ptr(), f.uri.as_ptr(), &*callbacks, fmi2False, fmi2False) };
+        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
+        Inst { c, log, _callbacks: callbacks }
+    }
+    fn last(&self) -> String {
+        self.log.lock().unwrap().last().cloned().unwrap_or_default()
+    }
+    fn init(&self) {
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(self.c), fmi2OK);
+        }
+    }
+    /// The call returned fmi2Error and logged a message naming `func` and `state`.
+    fn expect_error(&self, status: fmi2Status, func: &str, state: &str) {
+        assert_eq!(status, fmi2Error, "{func} should fail");
+        let m = self.last();
+        assert!(m.contains(func) && m.contains(state), "message {m:?} lacks {func} / {state}");
+        assert_eq!(unsafe { fmi2Reset(self.c) }, fmi2OK);
+    }
+}
+
+impl Drop for Inst {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) };
+    }
+}
+
+#[test]
+fn illegal_call_sequences_are_errors_with_messages() {
+    let f = Fixture::new("seq");
+    let me = Inst::new(&f, fmi2ModelExchange);
+    let cs = Inst::new(&f, fmi2CoSimulation);
+    let mut x = [0.0; 13];
+    let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 0, terminateSimulation: 0, nominalsOfContinuousStatesChanged: 0, valuesOfContinuousStatesChanged: 0, nextEventTimeDefined: 0, nextEventTime: 0.0 };
+    unsafe {
+        me.expect_error(fmi2ExitInitializationMode(me.c), "fmi2ExitInitializationMode", "Instantiated");
+        me.expect_error(fmi2GetDerivatives(me.c, x.as_mut_ptr(), 13), "fmi2GetDerivatives", "Instantiated");
+        me.expect_error(fmi2Terminate(me.c), "fmi2Terminate", "Instantiated");
+        me.init();
+        me.expect_error(fmi2SetContinuousStates(me.c, x.as_ptr(), 13), "fmi2SetContinuousStates", "EventMode");
+        me.init();
+        me.expect_error(fmi2EnterEventMode(me.c), "fmi2EnterEventMode", "EventMode");
+        me.init();
+        assert_eq!(fmi2NewDiscreteStates(me.c, &mut info), fmi2OK);
+        assert_eq!(fmi2EnterContinuousTimeMode(me.c), fmi2OK);
+        me.expect_error(fmi2NewDiscreteStates(me.c, &mut info), "fmi2NewDiscreteStates", "ContinuousTimeMode");
+        me.expect_error(fmi2DoStep(me.c, 0.0, 0.1, fmi2True), "fmi2DoStep", "Co-Simulation function");
+        cs.expect_error(fmi2DoStep(cs.c, 0.0, 0.1, fmi2True), "fmi2DoStep", "Instantiated");
+        cs.expect_error(fmi2SetTime(cs.c, 0.0), "fmi2SetTime", "Model Exchange function");
+        cs.init();
+        cs.expect_error(fmi2DoStep(cs.c, 0.5, 0.1, fmi2True), "fmi2DoStep", "differs from the instance time");
+        cs.init();
+        cs.expect_error(fmi2DoStep(cs.c, 0.0, f64::NAN, fmi2True), "fmi2DoStep", "StepComplete");
+        cs.init();
+        cs.expect_error(fmi2CancelStep(cs.c), "fmi2CancelStep", "no asynchronous step");
+        cs.init();
+        cs.expect_error(fmi2SetRealInputDerivatives(cs.c, null(), 0, null(), null()), "fmi2SetRealInputDerivatives", "not supported");
+        // Calls on a null instance fail quietly (there is no logger to call).
+        assert_eq!(fmi2GetReal(null_mut(), null(), 0, null_mut()), fmi2Error);
+        fmi2FreeInstance(null_mut());
+    }
+}
+
+#[test]
+fn bad_arguments_are_errors() {
+    let f = Fixture::new("args");
+    let me = Inst::new(&f, fmi2ModelExchange);
+    unsafe {
+        me.init();
+        me.expect_error(fmi2GetReal(me.c, null(), 2, null_mut()), "fmi2GetReal", "null pointer");
+        me.init();
+        let vr = [9999u32];
+        let mut v = [0.0];
+        me.expect_error(fmi2GetReal(me.c, vr.as_ptr(), 1, v.as_mut_ptr()), "fmi2GetReal", "unknown value reference 9999");
+        me.init();
+        me.expect_error(fmi2GetEventIndicators(me.c, v.as_mut_ptr(), 1), "fmi2GetEventIndicators", "no event indicators");
+        me.init();
+        let cats = [c"nonsense".as_ptr()];
+        me.expect_error(fmi2SetDebugLogging(me.c, fmi2True, 1, cats.as_ptr()), "fmi2SetDebugLogging", "unknown log category");
+        let mut fs: fmi2FMUstate = null_mut();
+        me.expect_error(fmi2SetFMUstate(me.c, fs), "fmi2SetFMUstate", "null");
+        // Double free of an FMU state: the first free sets the pointer to NULL.
+        assert_eq!(fmi2GetFMUstate(me.c, &mut fs), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(me.c, &mut fs), fmi2OK);
+        assert!(fs.is_null());
+        assert_eq!(fmi2FreeFMUstate(me.c, &mut fs), fmi2OK);
+    }
+    // Instantiation failures return NULL with a message.
+    let log = Mutex::new(Vec::<String>::new());
+    let lg: fmi2CallbackLogger = unsafe { std::mem::transmute(logger as unsafe extern "C" fn(_, _, _, _, _, _)) };
+    let cb = fmi2CallbackFunctions { logger: lg, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: &log as *const _ as *mut c_void };
+    let bad_uri = c"http://example.com/resources";
+    for (kind, guid, uri, expect) in [
+        (7, f.guid.as_ptr(), f.uri.as_ptr(), "fmuType 7"),
+        (fmi2ModelExchange, c"{x}".as_ptr(), f.uri.as_ptr(), "does not match"),
+        (fmi2ModelExchange, f.guid.as_ptr(), bad_uri.as_ptr(), "only file URIs"),
+        (fmi2ModelExchange, null(), f.uri.as_ptr(), "fmuGUID is a null pointer"),
+    ] {
+        let c = unsafe { fmi2Instantiate(c"bad".as_ptr(), kind, guid, uri, &cb, fmi2False, fmi2False) };
+        assert!(c.is_null());
+        let m = log.lock().unwrap().last().cloned().unwrap_or_default();
+        assert!(m.contains("fmi2Instantiate") && m.contains(expect), "{m:?} lacks {expect}");
+    }
+}
+
+#[test]
+fn co_simulation_status_and_state() {
+    let f = Fixture::new("cs");
+    let cs = Inst::new(&f, fmi2CoSimulation);
+    unsafe {
+        cs.init();
+        for k in 0..10 {
+            assert_eq!(fmi2DoStep(cs.c, k as f64 * 0.01, 0.01, fmi2True), fmi2OK);
+        }
+        let mut t = 0.0;
+        assert_eq!(fmi2GetRealStatus(cs.c, fmi2LastSuccessfulTime, &mut t), fmi2OK);
+        assert!((t - 0.1).abs() < 1e-15);
+        let mut b = 1;
+        assert_eq!(fmi2GetBooleanStatus(cs.c, fmi2Terminated, &mut b), fmi2OK);
+        assert_eq!(b, fmi2False);
+        let mut s = -1;
+        assert_eq!(fmi2GetStatus(cs.c, fmi2DoStepStatus, &mut s), fmi2OK);
+        assert_eq!(s, fmi2OK);
+        // Serialize, step on, restore: identical numbers after the same steps.
+        let mut fs: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(cs.c, &mut fs), fmi2OK);
+        let mut size = 0;
+        assert_eq!(fmi2SerializedFMUstateSize(cs.c, fs, &mut size), fmi2OK);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(fmi2SerializeFMUstate(cs.c, fs, bytes.as_mut_ptr(), size), fmi2OK);
+        let run = || {
+            let mut x = [0.0; 13];
+            for k in 10..20 {
+                assert_eq!(fmi2DoStep(cs.c, k as f64 * 0.01, 0.01, fmi2True), fmi2OK);
+            }
+            let vrs: Vec<u32> = (0..13).collect();
+            assert_eq!(fmi2GetReal(cs.c, vrs.as_ptr(), 13, x.as_mut_ptr()), fmi2OK);
+            x
+        };
+        let a = run();
+        let mut fs2: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(cs.c, bytes.as_ptr(), size, &mut fs2), fmi2OK);
+        assert_eq!(fmi2SetFMUstate(cs.c, fs2), fmi2OK);
+        assert_eq!(run(), a);
+        assert!((a[2] + 0.5 * 9.81 * 0.2 * 0.2).abs() < 1e-12, "free fall z(0.2) = {}", a[2]);
+        assert_eq!(fmi2FreeFMUstate(cs.c, &mut fs), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(cs.c, &mut fs2), fmi2OK);
+        cs.expect_error(fmi2SerializeFMUstate(cs.c, fs, bytes.as_mut_ptr(), size), "fmi2SerializeFMUstate", "null");
+    }
+}
+
+#[test]
+fn instances_in_threads_match_one_alone() {
+    let f = Fixture::new("threads");
+    let run = |moment: f64| -> Vec<f64> {
+        let cs = Inst::new(&f, fmi2CoSimulation);
+        let names: Vec<&str> = vec!["marker[2].moment[1]", "marker[2].force[2]"];
+        let md = thermoflex::fmi::core::Model::new(thermoflex::fmi::resources::load_body(&f.dir).unwrap()).unwrap();
+        let vrs: Vec<u32> = names.iter().map(|n| md.variables().iter().find(|v| v.name == *n).unwrap().value_reference).collect();
+        let mut out = Vec::new();
+        unsafe {
+            cs.init();
+            assert_eq!(fmi2SetReal(cs.c, vrs.as_ptr(), 2, [moment, 3.0 * moment].as_ptr()), fmi2OK);
+            let mut x = [0.0; 13];
+            let all: Vec<u32> = (0..13).collect();
+            for k in 0..200 {
+                assert_eq!(fmi2DoStep(cs.c, k as f64 * 0.005, 0.005, fmi2True), fmi2OK);
+                assert_eq!(fmi2GetReal(cs.c, all.as_ptr(), 13, x.as_mut_ptr()), fmi2OK);
+                out.extend_from_slice(&x);
+            }
+        }
+        out
+    };
+    let moments = [0.01, 0.02, 0.03];
+    let alone: Vec<Vec<f64>> = moments.iter().map(|m| run(*m)).collect();
+    let threaded: Vec<Vec<f64>> = std::thread::scope(|s| {
+        let hs: Vec<_> = moments.iter().map(|m| s.spawn(move || run(*m))).collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(threaded, alone);
+    assert_ne!(alone[0], alone[1]);
+}
+
+#[test]
+fn resource_locations_are_decoded() {
+    assert_eq!(resource_path("file:///a%20b/res").unwrap(), PathBuf::from("/a b/res"));
+    assert_eq!(resource_path("file:/a/res").unwrap(), PathBuf::from("/a/res"));
+    assert_eq!(resource_path("file://localhost/a").unwrap(), PathBuf::from("/a"));
+    assert!(resource_path("file:///a%2").is_err());
+    assert!(resource_path("file://host/a").is_err());
+}
