@@ -1,6 +1,7 @@
 //! Build script: regenerate the C header include/thermoflex.h from the crate's C ABI with
-//! cbindgen (over the ABI source files listed in `ABI_SOURCES`), writing it only when its content changes (so the build does not loop).
-//! tests/fmi_header.rs checks that the committed header is current.
+//! cbindgen (over the ABI source files listed in `ABI_SOURCES`), writing it only when its
+//! content changes (so the build does not loop). tests/fmi_header.rs includes this file as a
+//! module and checks that the committed header is current.
 
 use std::path::PathBuf;
 
@@ -30,7 +31,7 @@ fn main() {
 }
 
 /// The header text cbindgen generates from `ABI_SOURCES` with `cbindgen.toml` (also called by
-/// tests/fmi_header.rs, which includes this file).
+/// tests/fmi_header.rs).
 pub fn generate_header(dir: &std::path::Path) -> Result<Vec<u8>, String> {
     let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).map_err(|e| format!("cbindgen.toml: {e}"))?;
     let mut builder = cbindgen::Builder::new().with_config(config);

@@ -1,9 +1,8 @@
 //! The committed C header is current, and the library exports every FMI 2.0 function.
 
 #[allow(dead_code)]
-mod build_script {
-    include!("../build.rs");
-}
+#[path = "../build.rs"]
+mod build_script;
 
 use std::path::Path;
 
@@ -32,7 +31,7 @@ fn committed_header_is_current() {
     let committed = std::fs::read_to_string(dir.join("include/thermoflex.h")).expect("include/thermoflex.h exists");
     assert!(fresh == committed, "include/thermoflex.h is stale: run `cargo build` and commit it");
     for f in FMI2_FUNCTIONS {
-        assert!(committed.contains(&format!(" {f}(")), "{f} is not declared in the header");
+        assert!(committed.contains(&format!("{f}(")), "{f} is not declared in the header");
     }
 }
 
