@@ -1,0 +1,55 @@
+//! Writes the FMU of the test body ([`RigidBodySpec::example`]: a rigid body with two
+//! markers, centre of mass off the frame origin) so that the Python and C tests have an FMU to load:
+//!
+//!     cargo run --example make_test_fmu -- OUT.fmu [LIBRARY.so] [--unpack DIR]
+//!
+//! LIBRARY defaults to the libthermoflex.so cargo built next to this example. With
+//! `--unpack DIR` the archive is also extracted into DIR (for hosts that want a directory).
+
+use std::path::PathBuf;
+use thermoflex::fmi::package::find_library;
+use thermoflex::fmi::resources::{RigidBodySpec, write_rigid_body};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut positional = Vec::new();
+    let mut unpack = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--unpack" {
+            unpack = it.next().map(PathBuf::from);
+        } else {
+            positional.push(PathBuf::from(a));
+        }
+    }
+    let Some(out) = positional.first() else {
+        eprintln!("usage: make_test_fmu OUT.fmu [LIBRARY.so] [--unpack DIR]");
+        std::process::exit(2);
+    };
+    let library = match positional.get(1).cloned().or_else(find_library) {
+        Some(l) => l,
+        None => {
+            eprintln!("make_test_fmu: libthermoflex.so not found next to the executable; pass it as the second argument");
+            std::process::exit(2);
+        }
+    };
+    let res = std::env::temp_dir().join(format!("thermoflex-test-body-{}", std::process::id()));
+    let run = || -> Result<(), String> {
+        std::fs::create_dir_all(&res).map_err(|e| format!("{}: {e}", res.display()))?;
+        write_rigid_body(&res, &RigidBodySpec::example())?;
+        thermoflex::fmi::package(&res, &library, "thermoflex_test_body", out).map_err(|e| e.to_string())?;
+        if let Some(dir) = &unpack {
+            let f = std::fs::File::open(out).map_err(|e| format!("{}: {e}", out.display()))?;
+            let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+            z.extract(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        Ok(())
+    };
+    let r = run();
+    let _ = std::fs::remove_dir_all(&res);
+    if let Err(e) = r {
+        eprintln!("make_test_fmu: {e}");
+        std::process::exit(1);
+    }
+    println!("{}", out.display());
+}
