@@ -8,15 +8,22 @@
 //!
 //! * The operator `Op = (K − σM)⁻¹ M` is self-adjoint in the M-inner product; its largest
 //!   eigenvalues `ν = 1/(λ − σ)` belong to the eigenvalues λ nearest above σ.
-//! * The basis V is kept M-orthonormal (block classical Gram-Schmidt, twice, then
-//!   column-wise inside the block); the projection `T = Vᵀ M Op V` is filled explicitly
-//!   from the Gram-Schmidt coefficients, so a random vector that replaces a deflated
-//!   direction (an invariant subspace was found) needs no special treatment.
+//! * The start block is `Op R` for a random R (deterministic seed, so runs repeat).
+//! * The basis V is kept M-orthonormal (block classical Gram-Schmidt twice, then a
+//!   rank-revealing M-orthonormalisation inside the new block); the projection
+//!   `T = Vᵀ M Op V` is filled explicitly from the Gram-Schmidt coefficients, so a random
+//!   vector that replaces a deflated direction (an invariant subspace was found) needs no
+//!   special treatment.
+//! * M > 0 is proven by a sparse Cholesky of M (the M-inner product needs it; an
+//!   indefinite M with K − σM > 0 would otherwise run without visible trouble).
 //! * The block is larger than any multiplicity met in practice (default
 //!   `min(count + 8, 2 count)`), so exact pairs of a round or square bar are all found: a
 //!   block Krylov space captures an eigenspace of multiplicity up to the block size.
-//! * When the basis is full it is restarted from the best Ritz vectors plus the unexpanded
-//!   last block; this keeps the Krylov relation (`Op Y = Y Θ + F B`), so nothing is lost.
+//! * When the basis is full (`count + 6 p` columns) it is restarted from the best
+//!   `count + p` Ritz vectors of T plus the unexpanded last block; this keeps the Krylov
+//!   relation (`Op Y = Y Θ + F B`), so the kept space loses nothing.
+//! * The reported pairs come from a final Rayleigh-Ritz of (K, M) on the converged Ritz
+//!   vectors, which makes them exactly M-orthonormal.
 //!
 //! Convergence test, per Ritz pair (θ its Rayleigh quotient `yᵀKy / yᵀMy`, y the Ritz
 //! vector), on the true residual `r = K y − θ M y` (2-norms):
@@ -270,14 +277,14 @@ impl Basis<'_> {
         self.v.ncols()
     }
 
-    /// M-inner products `V[:, from..len]ᵀ (M w)` given `mw = M w`.
-    fn project(&self, from: usize, mw: &DMatrix<f64>) -> DMatrix<f64> {
-        let mut c = DMatrix::zeros(self.len - from, mw.ncols());
-        if self.len > from && mw.nrows() > 0 {
+    /// M-inner products `Vᵀ (M w)` given `mw = M w`.
+    fn project(&self, mw: &DMatrix<f64>) -> DMatrix<f64> {
+        let mut c = DMatrix::zeros(self.len, mw.ncols());
+        if self.len > 0 && mw.nrows() > 0 {
             faer::linalg::matmul::matmul(
                 linalg::view_mut(&mut c),
                 faer::Accum::Replace,
-                basis_view(&self.v, from, self.len).transpose(),
+                basis_view(&self.v, 0, self.len).transpose(),
                 linalg::view(mw),
                 1.0,
                 faer::get_global_parallelism(),
@@ -286,13 +293,13 @@ impl Basis<'_> {
         c
     }
 
-    /// `w −= V[:, from..len] c`.
-    fn subtract(&self, from: usize, w: &mut DMatrix<f64>, c: &DMatrix<f64>) {
-        if self.len > from {
+    /// `w −= V c`.
+    fn subtract(&self, w: &mut DMatrix<f64>, c: &DMatrix<f64>) {
+        if self.len > 0 {
             faer::linalg::matmul::matmul(
                 linalg::view_mut(w),
                 faer::Accum::Add,
-                basis_view(&self.v, from, self.len),
+                basis_view(&self.v, 0, self.len),
                 linalg::view(c),
                 -1.0,
                 faer::get_global_parallelism(),
@@ -300,11 +307,11 @@ impl Basis<'_> {
         }
     }
 
-    /// One classical Gram-Schmidt pass of the columns of `w` against `V[:, from..len]`
-    /// in the M-inner product; returns the coefficients.
-    fn gram_schmidt(&self, from: usize, w: &mut DMatrix<f64>) -> DMatrix<f64> {
-        let c = self.project(from, &linalg::sparse_times(self.m, w));
-        self.subtract(from, w, &c);
+    /// One block classical Gram-Schmidt pass of the columns of `w` against the basis in
+    /// the M-inner product; returns the coefficients.
+    fn gram_schmidt(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
+        let c = self.project(&linalg::sparse_times(self.m, w));
+        self.subtract(w, &c);
         c
     }
 
@@ -312,8 +319,8 @@ impl Basis<'_> {
     /// Gram-Schmidt twice: "twice is enough"); returns the accumulated coefficients
     /// `Vᵀ M w₀`.
     fn orthogonalise(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
-        let first = self.gram_schmidt(0, w);
-        first + self.gram_schmidt(0, w)
+        let first = self.gram_schmidt(w);
+        first + self.gram_schmidt(w)
     }
 
     /// Append the columns of `w` (already M-orthogonal to the basis) as a new
@@ -368,7 +375,7 @@ impl Basis<'_> {
             });
             w = linalg::mul(&w, &basis);
             if pass == 0 {
-                self.gram_schmidt(0, &mut w);
+                self.gram_schmidt(&mut w);
             }
             // Second pass: w is now nearly orthonormal; drop only what collapsed.
             threshold = 1e-20;
