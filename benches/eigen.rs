@@ -14,11 +14,15 @@ use std::time::Duration;
 use thermoflex::reduction::eigen::{EigenOptions, lowest_eigenpairs};
 
 fn eigen(c: &mut Criterion) {
-    let (k1, m1, exact1) = eigen_common::consistent_bar(31);
+    // `cargo bench` passes --bench; under `cargo test --benches` (one smoke pass, dev
+    // profile) a 12³ grid keeps the pass quick.
+    let full = std::env::args().any(|a| a == "--bench");
+    let side = if full { 31 } else { 12 };
+    let (k1, m1, exact1) = eigen_common::consistent_bar(side);
     let (k, m, exact) = eigen_common::tensor_pencil(&k1, &m1, &exact1, 3, 20);
     let mut group = c.benchmark_group("eigen");
     group.sample_size(10).measurement_time(Duration::from_secs(30));
-    group.bench_function("lowest_20_3d_29791", |b| {
+    group.bench_function(format!("lowest_20_3d_{}", k.nrows()), |b| {
         b.iter(|| {
             let e = lowest_eigenpairs(&k, &m, 20, &EigenOptions::default()).expect("converges");
             // Keep the benchmark honest: the answer must be right.
