@@ -92,6 +92,7 @@ fn rod_sized_body() -> thermoflex::reduction::ReducedBody {
             displacement: fill(3 * nodes, n_p),
             temperature: fill(nodes, n_t),
             mean_temperature: DVector::zeros(n_t),
+            surface: Vec::new(),
         },
     }
 }
