@@ -139,7 +139,8 @@ fn names_interfaces_and_boxes() {
     p.load = PatchLoad::HeatFlux { flux: Signal::Constant(1.0) };
     scene.body.patches.push(p);
     let msg = validate(&scene).expect_err("duplicate patch names").to_string();
-    assert!(msg.contains("key `body.patches[1].name`") && msg.contains("unique"), "{msg}");
+    let key = format!("key `body.patches[{}].name`", scene.body.patches.len() - 1);
+    assert!(msg.contains(&key) && msg.contains("unique"), "{msg}");
 }
 
 #[test]

@@ -155,7 +155,7 @@ fn effects_report_says_why() {
     assert!(tic.reason.contains("forced off"), "{}", tic.reason);
     let hc = &report[1];
     assert_eq!((hc.on, hc.origin), (true, EffectOrigin::Inferred));
-    assert!(hc.reason.contains("1 thermal patch"), "{}", hc.reason);
+    assert!(hc.reason.contains("3 thermal patches"), "{}", hc.reason);
     let text = tic.to_string();
     assert!(text.starts_with("thermal_inertia_coupling") && text.contains("off"), "{text}");
 }
