@@ -1,0 +1,96 @@
+//! `thermoflex simulate` end to end: the built binary on short runs of real scenes.
+
+use std::path::Path;
+use std::process::Command;
+use thermoflex::output::csv::read_history;
+
+fn simulate(args: &[&str], out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_thermoflex"))
+        .arg("simulate")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("runs the binary")
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("thermoflex-cli-simulate-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn default_scene_writes_history_vtk_plots_contours_and_summary() {
+    let out = temp("default");
+    // 0.045 s: past θ = 3π/2 of the first revolution (0.0314 s) so all four contour panels exist.
+    let run = simulate(&["--end-time", "0.045"], &out);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let h = read_history(&out.join("history.csv")).unwrap();
+    for col in ["time", "crank_angle", "slider_position", "rod_midspan_deflection_y", "rod_midspan_deflection_z", "rod_elongation", "rod_T_max", "rod_T_mean"] {
+        assert!(h.column(col).is_some(), "column {col}");
+    }
+    let t = h.column("time").unwrap();
+    assert!((t.last().unwrap() - 0.045).abs() < 1e-9);
+    // The band is ramped from 293.15 K to 693.15 K over 0.1 s: T_max follows the prescribed
+    // patch temperature (the hottest nodes are on the patch); the truncated thermal modes
+    // overshoot it slightly next to the patch (measured 0.4 K of a 180 K rise), so 1 % of
+    // the rise is allowed.
+    let t_max = *h.column("rod_T_max").unwrap().last().unwrap();
+    let rise = 400.0 * 0.045 / 0.1;
+    assert!((t_max - (293.15 + rise)).abs() < 0.01 * rise, "T_max {t_max}");
+    // Slider position stays on the stroke of the rigid mechanism, to within the rod's
+    // deformation (well under a millimetre).
+    let x = h.column("slider_position").unwrap();
+    let (r, l, e) = (0.15_f64, 0.30_f64, 0.10_f64);
+    for (xs, phi) in x.iter().zip(h.column("crank_angle").unwrap()) {
+        let rigid = (l * l - e * e - r * r + 2.0 * e * r * phi.sin()).sqrt();
+        assert!((xs - rigid).abs() < 1e-3, "x_s {xs} vs rigid {rigid} at φ = {phi}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["completed"], true);
+    assert_eq!(summary["steps"], 450);
+    assert!(summary["newton"]["iterations"].as_u64().unwrap() >= 450);
+    let frames = thermoflex::output::vtk::read_pvd(&out.join("rod.pvd")).unwrap();
+    assert!(frames.len() > 10);
+    let grid = thermoflex::output::vtk::read_vtu(&out.join(&frames.last().unwrap().file)).unwrap();
+    assert_eq!(grid.points.len(), 1905);
+    assert!(grid.field("temperature").is_some() && grid.field("displacement").is_some());
+    for png in ["slider_position.png", "rod_deflection.png", "rod_elongation.png", "rod_temperatures.png", "rod_temperature.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap_or_else(|_| panic!("{png} written"));
+        assert_eq!(&bytes[1..4], b"PNG", "{png}");
+    }
+}
+
+#[test]
+fn rigid_rod_slider_follows_the_closed_form() {
+    let out = temp("rigid");
+    let run = simulate(&["scenes/slider_crank_rigid.toml", "--end-time", "0.05"], &out);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let h = read_history(&out.join("history.csv")).unwrap();
+    let (r, l, e) = (0.15_f64, 0.30_f64, 0.10_f64);
+    let x = h.column("slider_position").unwrap();
+    let phi = h.column("crank_angle").unwrap();
+    let worst = x
+        .iter()
+        .zip(&phi)
+        .map(|(xs, p)| (xs - (l * l - e * e - r * r + 2.0 * e * r * p.sin()).sqrt()).abs())
+        .fold(0.0, f64::max);
+    // Index-3 position constraints hold to the Newton tolerance (1e-11 m + 1e-9 relative).
+    assert!(worst < 1e-8, "slider position error {worst}");
+}
+
+#[test]
+fn a_failing_run_reports_the_time_and_keeps_its_output() {
+    let out = temp("fail");
+    // A step of 0.7 crank revolutions: Newton cannot converge.
+    let run = simulate(&["scenes/slider_crank_rigid.toml", "--step", "0.03", "--end-time", "0.09"], &out);
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("history.csv"), "{err}");
+    let h = read_history(&out.join("history.csv")).unwrap();
+    assert!(!h.column("time").unwrap().is_empty());
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["completed"], false);
+    assert!(summary["error"].as_str().unwrap().len() > 10);
+}
