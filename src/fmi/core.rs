@@ -1,29 +1,27 @@
-//! The model core of the FMI unit: per-instance state, the variable table, the free-body ODE,
-//! the Co-Simulation integrator and FMU-state snapshots — everything the FMI ABI needs, with
-//! no FMI types, so that `fmi2.rs` (and later `fmi3.rs`) stays a thin layer over it (like the
-//! FMI reference FMUs keep `fmi2Functions.c` thin over `model.c`).
-//!
-//! It works over any [`Body`]; nothing here depends on which body it is.
+//! The model core of the FMI unit: per-instance state, the variable table, the Co-Simulation
+//! integrator and FMU-state snapshots over the free flexible body [`FreeBody`] of a reduced
+//! body — everything the FMI ABI needs, with no FMI types, so that `fmi2.rs` (and later
+//! `fmi3.rs`) stays a thin layer over it. The ODE itself is [`FreeBody::derivatives`], the
+//! same code the rest of thermoflex runs; this module only maps FMI variables onto it.
 //!
 //! # State layout
-//! `x = (R (3), θ (4), p_f (n_f), Ṙ (3), ω̄ (3), ṗ_f (n_f))`, with `θ` the Euler parameters
-//! (scalar first) rotating body to global and `ω̄` in body axes. The ODE is
-//! `Ṙ`, `θ̇ = ½ θ ⊗ (0, ω̄)`, `ṗ_f`, and `v̇ = M⁻¹ (h + Σ_k (J_v,kᵀ F_k + J_w,kᵀ M_k))`
-//! for the force `F_k` and moment `M_k` inputs (global) at marker `k`.
+//! That of [`FreeBody`]: `x = (R (3), θ (4), p_f (n_f), Ṙ (3), ω̄ (3), ṗ_f (n_f), z (n_z))`,
+//! with `θ` the Euler parameters (scalar first) rotating body to global, `ω̄` in body axes and
+//! `z` the thermal states of the reduced heat equation (`z = p_s + G p_c`, see
+//! `body::ThermalModel`).
 //!
-//! **Thermal extension point.** The reduced heat equation `C̄_TT ż + K̄_TT z = Q̄(u)` adds
-//! `n_z` first-order states. They go at the *end* of `x` (after the mechanical velocities),
-//! so mechanical state indices never move; their inputs (patch temperatures, heat fluxes,
-//! ambient temperature) are appended after the marker loads, their outputs after the
-//! marker kinematics, their start values after the mechanical start values. Every place
-//! that has to change is marked `THERMAL EXTENSION POINT`.
+//! # Inputs
+//! Per interface `k`: force and moment (global). Per thermal patch, in scene order, one
+//! input by its kind: `patch.<name>.temperature` (prescribed temperature, absolute K),
+//! `patch.<name>.flux` (W/m²) or `patch.<name>.ambient` (convection ambient, absolute K).
 //!
 //! # Value references
 //! Value reference = index into [`Model::variables`], blocks in this order: states,
 //! derivatives, parameters, inputs, outputs. All variables are Real.
 
-use crate::body::{Body, Config};
-use nalgebra::{DMatrix, DVector, Quaternion, UnitQuaternion, Vector3};
+use crate::body::{Body, Config, FreeBody, FreeInputs, ThermalInputs};
+use crate::reduction::{PatchKind, ReducedBody};
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
 /// Causality of a variable (FMI vocabulary, kept free of FMI types).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,13 +93,18 @@ pub struct Layout {
     pub n_f: usize,
     /// Markers (interfaces), each with force/moment inputs and kinematic outputs.
     pub n_markers: usize,
-    // THERMAL EXTENSION POINT: add `n_z` (thermal states) and the patch input counts here.
+    /// Thermal states z.
+    pub n_z: usize,
+    /// Thermal patches, each with one input (temperature, flux or ambient temperature).
+    pub n_patches: usize,
 }
 
 /// Outputs per marker: position (3), velocity (3), rotation matrix (9), angular velocity (3).
 pub const OUTPUTS_PER_MARKER: usize = 18;
 /// Inputs per marker: force (3), moment (3).
 pub const INPUTS_PER_MARKER: usize = 6;
+/// Body outputs after the marker outputs: mid-span deflection (2), elongation, T_max, T_mean.
+pub const BODY_OUTPUTS: usize = 5;
 
 impl Layout {
     /// Position-level mechanical states: R, θ, p_f.
@@ -112,10 +115,13 @@ impl Layout {
     pub fn n_v(&self) -> usize {
         6 + self.n_f
     }
+    /// Index of the first thermal state.
+    pub fn z0(&self) -> usize {
+        self.n_q() + self.n_v()
+    }
     /// All continuous states.
     pub fn n_x(&self) -> usize {
-        // THERMAL EXTENSION POINT: + n_z.
-        self.n_q() + self.n_v()
+        self.z0() + self.n_z
     }
     /// Index of the first velocity state (Ṙ₁).
     pub fn v0(&self) -> usize {
@@ -130,16 +136,21 @@ impl Layout {
         self.n_x() + 3
     }
     pub fn n_parameters(&self) -> usize {
-        // THERMAL EXTENSION POINT: + thermal parameters (e.g. initial temperature).
         self.n_x() + 4
     }
-    pub fn n_inputs(&self) -> usize {
-        // THERMAL EXTENSION POINT: + patch temperatures, heat fluxes, ambient temperatures.
+    /// Input index of the first patch input.
+    pub fn u_patch0(&self) -> usize {
         INPUTS_PER_MARKER * self.n_markers
     }
-    pub fn n_outputs(&self) -> usize {
-        // THERMAL EXTENSION POINT: + temperature outputs.
+    pub fn n_inputs(&self) -> usize {
+        self.u_patch0() + self.n_patches
+    }
+    /// Output index of the first body output (mid-span deflection y).
+    pub fn o_body0(&self) -> usize {
         OUTPUTS_PER_MARKER * self.n_markers
+    }
+    pub fn n_outputs(&self) -> usize {
+        self.o_body0() + BODY_OUTPUTS
     }
 }
 
@@ -156,7 +167,11 @@ pub mod nominal {
     pub const ANGULAR_SPEED: f64 = 100.0;
     /// Characteristic elastic displacement amplitude, m (0.1 mm).
     pub const DISPLACEMENT: f64 = 1e-4;
+    /// Characteristic temperature rise, K: the peak rise a thermal coordinate's nominal
+    /// value causes (thermal transients of interest are tens to hundreds of kelvin).
+    pub const TEMPERATURE: f64 = 10.0;
 }
+
 
 /// The mutable per-instance state: everything an FMU state snapshot has to hold.
 #[derive(Clone, Debug, PartialEq)]
@@ -206,9 +221,15 @@ impl ModelState {
     }
 }
 
-/// The model: a body, its variable table and the per-instance state.
+
+/// The model: the free body, its variable table and the per-instance state.
 pub struct Model {
-    body: Box<dyn Body>,
+    free: FreeBody,
+    /// Per patch (scene order): kind and index among the patches of that kind (the
+    /// position in the matching [`ThermalInputs`] list).
+    patches: Vec<(PatchKind, usize)>,
+    /// Reference temperature T_ref, K (absolute temperature inputs are converted to rises).
+    t_ref: f64,
     layout: Layout,
     variables: Vec<Variable>,
     nominals: Vec<f64>,
@@ -222,35 +243,52 @@ fn idx(name: &str, i: usize) -> String {
 }
 
 impl Model {
-    /// Build the model over `body`: variable table, nominals and the start state.
-    pub fn new(body: Box<dyn Body>) -> Result<Model, String> {
-        let layout = Layout { n_f: body.n_f(), n_markers: body.n_markers() };
-        if body.n_vel() != layout.n_v() {
-            return Err(format!("body has n_vel = {} but n_f = {} (expected 6 + n_f)", body.n_vel(), layout.n_f));
+    /// Build the model over the reduced body `rb`: the free body, the variable table,
+    /// nominals and the start state.
+    pub fn new(rb: &ReducedBody) -> Result<Model, String> {
+        let free = FreeBody::new(rb).map_err(|e| e.to_string())?;
+        let sl = free.layout();
+        let layout = Layout { n_f: sl.n_f, n_markers: free.body().n_markers(), n_z: sl.n_z, n_patches: rb.patches.len() };
+        if sl.n != layout.n_x() || sl.z != layout.z0() || sl.r_dot != layout.v0() {
+            return Err(format!("free body state layout {sl:?} does not match the FMI layout {layout:?}"));
         }
-        let nominals = state_nominals(body.as_ref(), &layout)?;
-        let variables = variable_table(&layout, &nominals);
+        let mut counts = [0usize; 3];
+        let patches: Vec<(PatchKind, usize)> = rb
+            .patches
+            .iter()
+            .map(|p| {
+                let c = &mut counts[p.kind as usize];
+                *c += 1;
+                (p.kind, *c - 1)
+            })
+            .collect();
+        let t_ref = rb.material.reference_temperature;
+        let nominals = state_nominals(&free, rb)?;
+        let variables = variable_table(&layout, &nominals, rb, free.body().effects().gravity);
         let mut parameters = vec![0.0; layout.n_parameters()];
+        let mut inputs = vec![0.0; layout.n_inputs()];
         for v in &variables {
-            if let (Slot::Parameter(p), Some(s)) = (v.slot, v.start) {
-                parameters[p] = s;
+            match (v.slot, v.start) {
+                (Slot::Parameter(p), Some(s)) => parameters[p] = s,
+                (Slot::Input(i), Some(s)) => inputs[i] = s,
+                _ => {}
             }
         }
-        let mut initial = ModelState {
-            time: 0.0,
-            x: vec![0.0; layout.n_x()],
-            parameters,
-            inputs: vec![0.0; layout.n_inputs()],
-        };
+        let mut initial = ModelState { time: 0.0, x: vec![0.0; layout.n_x()], parameters, inputs };
         initial.x = start_states(&layout, &initial.parameters);
-        Ok(Model { body, layout, variables, nominals, state: initial.clone(), initial })
+        Ok(Model { free, patches, t_ref, layout, variables, nominals, state: initial.clone(), initial })
     }
 
     pub fn layout(&self) -> &Layout {
         &self.layout
     }
-    pub fn body(&self) -> &dyn Body {
-        self.body.as_ref()
+    /// The free body whose ODE this model integrates.
+    pub fn free_body(&self) -> &FreeBody {
+        &self.free
+    }
+    /// Reference temperature T_ref, K.
+    pub fn reference_temperature(&self) -> f64 {
+        self.t_ref
     }
     /// The variable table; `variables()[vr]` has value reference `vr`.
     pub fn variables(&self) -> &[Variable] {
@@ -358,7 +396,7 @@ impl Model {
                 }
                 Slot::Output(i) => {
                     if outs.is_none() {
-                        outs = Some(self.outputs_of(&self.state.x));
+                        outs = Some(self.outputs_of(&self.state.x, &self.state.inputs)?);
                     }
                     outs.as_ref().map_or(0.0, |o| o[i])
                 }
@@ -387,21 +425,29 @@ impl Model {
         Ok(())
     }
 
-    /// Configuration view of a state vector.
-    fn config<'a>(&self, x: &'a [f64]) -> Config<'a> {
+    /// The free-body inputs for the FMI input vector `u` and the gravity parameter.
+    fn free_inputs(&self, u: &[f64]) -> Result<FreeInputs, String> {
         let l = &self.layout;
-        let v0 = l.v0();
-        Config {
-            r: Vector3::new(x[0], x[1], x[2]),
-            rot: UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6])),
-            p_f: &x[7..7 + l.n_f],
-            // THERMAL EXTENSION POINT: p_T from the thermal states z and the prescribed patch
-            // temperature inputs.
-            p_t: &[],
-            r_dot: Vector3::new(x[v0], x[v0 + 1], x[v0 + 2]),
-            omega: Vector3::new(x[v0 + 3], x[v0 + 4], x[v0 + 5]),
-            p_f_dot: &x[v0 + 6..v0 + 6 + l.n_f],
+        if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+            return Err(format!("input {} is not finite: {}", self.input_name(i), u[i]));
         }
+        let v3 = |o: usize| Vector3::new(u[o], u[o + 1], u[o + 2]);
+        let forces = (0..l.n_markers).map(|k| v3(INPUTS_PER_MARKER * k)).collect();
+        let moments = (0..l.n_markers).map(|k| v3(INPUTS_PER_MARKER * k + 3)).collect();
+        let mut thermal = ThermalInputs::zeros(self.free.thermal());
+        for (j, &(kind, k)) in self.patches.iter().enumerate() {
+            let v = u[l.u_patch0() + j];
+            match kind {
+                PatchKind::Temperature => thermal.patch_temperature_rise[k] = v - self.t_ref,
+                PatchKind::HeatFlux => thermal.flux[k] = v,
+                PatchKind::Convection => thermal.ambient_rise[k] = v - self.t_ref,
+            }
+        }
+        Ok(FreeInputs { forces, moments, thermal, gravity: self.gravity() })
+    }
+
+    fn input_name(&self, i: usize) -> &str {
+        self.variables.iter().find(|v| v.slot == Slot::Input(i)).map_or("?", |v| v.name.as_str())
     }
 
     /// ẋ at the current time, states and inputs.
@@ -409,52 +455,32 @@ impl Model {
         self.derivatives_of(&self.state.x, &self.state.inputs, out)
     }
 
-    /// ẋ = f(x, u) for any state vector `x` and inputs `u`.
+    /// ẋ = f(x, u) for any state vector `x` and inputs `u` ([`FreeBody::derivatives`]).
     pub fn derivatives_of(&self, x: &[f64], u: &[f64], out: &mut [f64]) -> Result<(), String> {
-        let l = &self.layout;
-        let (n_q, n_v, v0) = (l.n_q(), l.n_v(), l.v0());
-        if out.len() != l.n_x() {
-            return Err(format!("{} derivatives requested, the model has {}", out.len(), l.n_x()));
+        if out.len() != self.layout.n_x() {
+            return Err(format!("{} derivatives requested, the model has {}", out.len(), self.layout.n_x()));
         }
-        // Kinematic rows: Ṙ, θ̇ = ½ θ ⊗ (0, ω̄) (with the unnormalised θ, whose norm the exact
-        // flow conserves), ṗ_f.
-        out[0..3].copy_from_slice(&x[v0..v0 + 3]);
-        let theta = Quaternion::new(x[3], x[4], x[5], x[6]);
-        let theta_dot = theta * Quaternion::new(0.0, x[v0 + 3], x[v0 + 4], x[v0 + 5]) * 0.5;
-        out[3] = theta_dot.w;
-        out[4] = theta_dot.i;
-        out[5] = theta_dot.j;
-        out[6] = theta_dot.k;
-        out[7..n_q].copy_from_slice(&x[v0 + 6..v0 + n_v]);
-        // Dynamic rows: M v̇ = h + Σ_k (J_v,kᵀ F_k + J_w,kᵀ M_k).
-        let c = self.config(x);
-        let m = self.body.mass_matrix(&c);
-        let mut rhs = self.body.forces(&c, &self.gravity());
-        for k in 0..l.n_markers {
-            let f = &u[INPUTS_PER_MARKER * k..INPUTS_PER_MARKER * (k + 1)];
-            if f.iter().all(|v| *v == 0.0) {
-                continue;
-            }
-            let mk = self.body.marker(k, &c);
-            rhs += mk.jac_v.transpose() * Vector3::new(f[0], f[1], f[2]);
-            rhs += mk.jac_w.transpose() * Vector3::new(f[3], f[4], f[5]);
+        let inputs = self.free_inputs(u)?;
+        let t = self.state.time;
+        let xd = self.free.derivatives(t, x, &inputs).map_err(|e| format!("{e} at t = {t}"))?;
+        if let Some(i) = xd.iter().position(|v| !v.is_finite()) {
+            return Err(format!("derivative of {} is not finite at t = {t}", self.variables[i].name));
         }
-        let acc = solve_spd(m, rhs).ok_or_else(|| format!("mass matrix singular at t = {}", self.state.time))?;
-        out[v0..v0 + n_v].copy_from_slice(acc.as_slice());
-        // THERMAL EXTENSION POINT: ż = C̄⁻¹ (Q̄(u) − K̄ z) rows after the mechanical ones.
-        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
-            return Err(format!("derivative of {} is not finite at t = {}", self.variables[i].name, self.state.time));
-        }
+        out.copy_from_slice(xd.as_slice());
         Ok(())
     }
 
-    /// All outputs for a state vector: per marker position, velocity, rotation matrix
-    /// (marker → global, row-major) and angular velocity (global).
-    pub fn outputs_of(&self, x: &[f64]) -> Vec<f64> {
-        let c = self.config(x);
+    /// All outputs for a state vector and inputs: per marker position, velocity, rotation
+    /// matrix (marker → global, row-major) and angular velocity (global); then the mid-span
+    /// deflection (body y, z), the elongation, and T_max and T_mean.
+    pub fn outputs_of(&self, x: &[f64], u: &[f64]) -> Result<Vec<f64>, String> {
+        let inputs = self.free_inputs(u)?;
+        let p_t = self.free.p_t(x, &inputs.thermal).map_err(|e| e.to_string())?;
+        let c = self.free.config(x, p_t.as_slice());
+        let body = self.free.body();
         let mut o = Vec::with_capacity(self.layout.n_outputs());
         for k in 0..self.layout.n_markers {
-            let mk = self.body.marker(k, &c);
+            let mk = body.marker(k, &c);
             o.extend(mk.position.iter());
             o.extend(mk.velocity.iter());
             for i in 0..3 {
@@ -464,12 +490,28 @@ impl Model {
             }
             o.extend(mk.angular_velocity.iter());
         }
-        // THERMAL EXTENSION POINT: temperature outputs.
-        o
+        o.extend(body.midspan_deflection(&c));
+        o.push(body.elongation(&c));
+        let (t_max, t_mean) = body.temperature_summary(p_t.as_slice());
+        o.push(t_max);
+        o.push(t_mean);
+        Ok(o)
     }
 
-    /// Structural dependencies of the derivative of state `i` (conservative where the body
-    /// does not say: a body may couple everything).
+    /// Inputs of the prescribed-temperature patches (they enter p_T directly, so whatever
+    /// depends on p_T depends on them without delay).
+    fn temperature_input_deps(&self) -> Vec<Dep> {
+        let u0 = self.layout.u_patch0();
+        self.patches.iter().enumerate().filter(|(_, (k, _))| *k == PatchKind::Temperature).map(|(j, _)| Dep::Input(u0 + j)).collect()
+    }
+
+    /// Whether the displacement field depends on p_T (thermally induced deformation).
+    fn thermal_deformation(&self) -> bool {
+        let e = self.free.body().effects();
+        e.heat_conduction && e.thermal_expansion
+    }
+
+    /// Structural dependencies of the derivative of state `i`.
     pub fn derivative_deps(&self, i: usize) -> Vec<Dep> {
         let l = &self.layout;
         let v0 = l.v0();
@@ -479,24 +521,44 @@ impl Model {
             (3..7).chain(v0 + 3..v0 + 6).map(Dep::State).collect()
         } else if i < l.n_q() {
             vec![Dep::State(v0 + 6 + (i - 7))]
-        } else {
+        } else if i < l.z0() {
             // v̇: every state, every input, and gravity.
             let mut d: Vec<Dep> = (0..l.n_x()).map(Dep::State).collect();
             d.extend((0..l.n_inputs()).map(Dep::Input));
             d.extend((l.p_gravity()..l.p_gravity() + 3).map(Dep::Parameter));
             d
+        } else {
+            // ż: the thermal states and the patch inputs (the heat equation is linear and
+            // decoupled from the mechanics).
+            let mut d: Vec<Dep> = (l.z0()..l.n_x()).map(Dep::State).collect();
+            d.extend((l.u_patch0()..l.n_inputs()).map(Dep::Input));
+            d
         }
     }
 
-    /// Structural dependencies of output `o`: states only (no direct feedthrough from the
-    /// load inputs, so an external loop has no algebraic loop). Position and rotation
-    /// depend on the position-level states, velocities on all mechanical states.
+    /// Structural dependencies of output `o`. No output depends on a force or moment
+    /// input (no direct feedthrough, so an external loop has no algebraic loop). Kinematic
+    /// and deformation outputs depend on the states and, when thermal expansion is on, on
+    /// the prescribed patch temperatures (through p_T); temperature outputs on z and the
+    /// prescribed patch temperatures.
     pub fn output_deps(&self, o: usize) -> Vec<Dep> {
         let l = &self.layout;
-        let within = o % OUTPUTS_PER_MARKER;
-        let position_level = (0..3).contains(&within) || (6..15).contains(&within);
-        let n = if position_level { l.n_q() } else { l.n_q() + l.n_v() };
-        (0..n).map(Dep::State).collect()
+        let thermal: Vec<Dep> = (l.z0()..l.n_x()).map(Dep::State).chain(self.temperature_input_deps()).collect();
+        let mut d: Vec<Dep> = if o < l.o_body0() {
+            let within = o % OUTPUTS_PER_MARKER;
+            let position_level = (0..3).contains(&within) || (6..15).contains(&within);
+            let n = if position_level { l.n_q() } else { l.n_q() + l.n_v() };
+            (0..n).map(Dep::State).collect()
+        } else if o < l.o_body0() + 3 {
+            // Deflection and elongation: the body-frame deformation, p_f and p_T.
+            (7..l.n_q()).map(Dep::State).collect()
+        } else {
+            return thermal;
+        };
+        if self.thermal_deformation() {
+            d.extend(thermal);
+        }
+        d
     }
 
     /// The start parameters that determine state `i` at initialization.
@@ -645,12 +707,9 @@ impl Model {
         };
         let k1 = stage(&DVector::zeros(n))?;
         let k2 = stage(&(&k1 * (1.0 - GAMMA)))?;
-        let mut x = DVector::from_column_slice(x0) + (k1 * (1.0 - GAMMA) + k2 * GAMMA) * dt;
-        let norm = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]).sqrt();
-        for i in 3..7 {
-            x[i] /= norm;
-        }
-        Ok(x.as_slice().to_vec())
+        let mut x = (DVector::from_column_slice(x0) + (k1 * (1.0 - GAMMA) + k2 * GAMMA) * dt).as_slice().to_vec();
+        self.free.normalize(&mut x);
+        Ok(x)
     }
 
     /// ∂f/∂x by forward differences, step √ε · max(|x_j|, nominal_j).
@@ -675,14 +734,6 @@ impl Model {
     }
 }
 
-/// Solve M a = b for a symmetric positive definite M (Cholesky; LU as a fallback).
-fn solve_spd(m: DMatrix<f64>, b: DVector<f64>) -> Option<DVector<f64>> {
-    match m.clone().cholesky() {
-        Some(ch) => Some(ch.solve(&b)),
-        None => m.lu().solve(&b),
-    }
-}
-
 /// States from their start parameters (θ normalised when nonzero).
 fn start_states(layout: &Layout, parameters: &[f64]) -> Vec<f64> {
     let mut x = parameters[..layout.n_x()].to_vec();
@@ -695,25 +746,28 @@ fn start_states(layout: &Layout, parameters: &[f64]) -> Vec<f64> {
     x
 }
 
-/// Positive nominals of all states. Modal coordinates: for `p_i` the body's RMS
+/// Positive nominals of all states. Structural coordinates: for `p_i` the body's RMS
 /// displacement per unit coordinate is √(M_pp,ii / m), so `p_i` of the characteristic
 /// amplitude δ is δ √(m / M_pp,ii); its rate is that times the mode's frequency
 /// √(K_ii / M_ii), with K_ii = −∂h_i/∂p_i by a finite difference (the reference angular speed
-/// when the mode has no stiffness).
-fn state_nominals(body: &dyn Body, l: &Layout) -> Result<Vec<f64>, String> {
-    let mut nom = vec![0.0; l.n_x()];
-    nom[0..3].fill(nominal::POSITION);
-    nom[3..7].fill(nominal::EULER);
-    let v0 = l.v0();
-    nom[v0..v0 + 3].fill(nominal::SPEED);
-    nom[v0 + 3..v0 + 6].fill(nominal::ANGULAR_SPEED);
+/// when the mode has no stiffness). Thermal states: the value whose field B_TT,i has a peak
+/// nodal rise of [`nominal::TEMPERATURE`].
+fn state_nominals(free: &FreeBody, rb: &ReducedBody) -> Result<Vec<f64>, String> {
+    let l = free.layout();
+    let body = free.body();
+    let mut nom = vec![0.0; l.n];
+    nom[l.r..l.r + 3].fill(nominal::POSITION);
+    nom[l.theta..l.theta + 4].fill(nominal::EULER);
+    nom[l.r_dot..l.r_dot + 3].fill(nominal::SPEED);
+    nom[l.omega..l.omega + 3].fill(nominal::ANGULAR_SPEED);
     if l.n_f > 0 {
         let zeros = vec![0.0; l.n_f];
+        let p_t = vec![0.0; body.n_t()];
         let c = Config {
             r: Vector3::zeros(),
             rot: UnitQuaternion::identity(),
             p_f: &zeros,
-            p_t: &[],
+            p_t: &p_t,
             r_dot: Vector3::zeros(),
             omega: Vector3::zeros(),
             p_f_dot: &zeros,
@@ -733,9 +787,14 @@ fn state_nominals(body: &dyn Body, l: &Layout) -> Result<Vec<f64>, String> {
             let cp = Config { p_f: &p, ..c };
             let k_ii = -(body.forces(&cp, &Vector3::zeros())[6 + i] - h0[6 + i]) / d;
             let omega = if k_ii > 0.0 && k_ii.is_finite() { (k_ii / m_ii).sqrt() } else { nominal::ANGULAR_SPEED };
-            nom[7 + i] = p_nom;
-            nom[v0 + 6 + i] = p_nom * omega;
+            nom[l.p_f + i] = p_nom;
+            nom[l.p_f_dot + i] = p_nom * omega;
         }
+    }
+    let temp = &rb.field.temperature;
+    for i in 0..l.n_z {
+        let peak = if i < temp.ncols() { temp.column(i).amax() } else { 0.0 };
+        nom[l.z + i] = if peak > 0.0 && peak.is_finite() { nominal::TEMPERATURE / peak } else { nominal::TEMPERATURE };
     }
     if let Some(i) = nom.iter().position(|v| !(*v > 0.0 && v.is_finite())) {
         return Err(format!("nominal of state {i} is {} (must be positive)", nom[i]));
@@ -745,7 +804,7 @@ fn state_nominals(body: &dyn Body, l: &Layout) -> Result<Vec<f64>, String> {
 
 /// The variable table: states, derivatives, parameters, inputs, outputs (in value-reference
 /// order). Names follow the structured naming convention (modelDescription/README.md).
-fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
+fn variable_table(l: &Layout, nominals: &[f64], rb: &ReducedBody, gravity_on: bool) -> Vec<Variable> {
     // (name, unit, description) of each state.
     let mut states: Vec<(String, &'static str, &'static str, String)> = Vec::new();
     for i in 0..3 {
@@ -766,7 +825,9 @@ fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
     for i in 0..l.n_f {
         states.push((idx("p_f_dot", i), "1/s", "1/s2", format!("structural velocity ṗ_f,{}", i + 1)));
     }
-    // THERMAL EXTENSION POINT: thermal states z (after the mechanical velocities).
+    for i in 0..l.n_z {
+        states.push((idx("z", i), "1", "1/s", format!("thermal state z_{} = p_T,{} + (G p_c)_{} (temperature rise coordinate)", i + 1, i + 1, i + 1)));
+    }
     debug_assert_eq!(states.len(), l.n_x());
 
     let mut vars = Vec::new();
@@ -789,11 +850,11 @@ fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
         push(&mut vars, format!("{base}0[{rest}"), Parameter, Fixed, Some(Initial::Exact), Some(start), None, format!("initial {d}"), Some(*unit), Slot::Parameter(i));
     }
     let g = [0.0, 0.0, -9.81];
+    let g_note = if gravity_on { "" } else { " (ignored: the body was reduced without the gravity effect)" };
     for i in 0..3 {
-        push(&mut vars, idx("g", i), Parameter, Fixed, Some(Initial::Exact), Some(g[i]), None, format!("gravity, global axis {}", i + 1), Some("m/s2"), Slot::Parameter(l.p_gravity() + i));
+        push(&mut vars, idx("g", i), Parameter, Fixed, Some(Initial::Exact), Some(g[i]), None, format!("gravity, global axis {}{g_note}", i + 1), Some("m/s2"), Slot::Parameter(l.p_gravity() + i));
     }
     push(&mut vars, "solver.step".into(), Parameter, Fixed, Some(Initial::Exact), Some(1e-3), None, "Co-Simulation: internal step of the implicit integrator (SDIRK2), s".into(), Some("s"), Slot::Parameter(l.p_step()));
-    // THERMAL EXTENSION POINT: thermal parameters.
     for k in 0..l.n_markers {
         for i in 0..3 {
             push(&mut vars, format!("marker[{}].force[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("force on marker {}, global axis {}", k + 1, i + 1), Some("N"), Slot::Input(INPUTS_PER_MARKER * k + i));
@@ -802,7 +863,15 @@ fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
             push(&mut vars, format!("marker[{}].moment[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("moment on marker {}, global axis {}", k + 1, i + 1), Some("N.m"), Slot::Input(INPUTS_PER_MARKER * k + 3 + i));
         }
     }
-    // THERMAL EXTENSION POINT: patch temperature, heat flux and ambient temperature inputs.
+    let t_ref = rb.material.reference_temperature;
+    for (j, p) in rb.patches.iter().enumerate() {
+        let (what, start, unit, desc) = match p.kind {
+            PatchKind::Temperature => ("temperature", t_ref, "K", format!("prescribed temperature of patch `{}` (absolute)", p.name)),
+            PatchKind::HeatFlux => ("flux", 0.0, "W/m2", format!("heat flux into patch `{}`", p.name)),
+            PatchKind::Convection => ("ambient", t_ref, "K", format!("ambient temperature of the convection on patch `{}` (absolute)", p.name)),
+        };
+        push(&mut vars, format!("patch.{}.{what}", p.name), Input, Continuous, None, Some(start), None, desc, Some(unit), Slot::Input(l.u_patch0() + j));
+    }
     for k in 0..l.n_markers {
         let o = OUTPUTS_PER_MARKER * k;
         let m = k + 1;
@@ -824,6 +893,14 @@ fn variable_table(l: &Layout, nominals: &[f64]) -> Vec<Variable> {
             out(&mut vars, format!("marker[{m}].angular_velocity[{}]", i + 1), format!("angular velocity of marker {m}, global axis {}", i + 1), "rad/s", 15 + i);
         }
     }
-    // THERMAL EXTENSION POINT: temperature outputs.
+    let o = l.o_body0();
+    let body_out = |vars: &mut Vec<Variable>, name: &str, desc: &str, unit, j| {
+        push(vars, name.into(), Output, Continuous, Some(Initial::Calculated), None, None, desc.into(), Some(unit), Slot::Output(o + j));
+    };
+    body_out(&mut vars, "body.midspan_deflection[1]", "mid-span deflection relative to the chord of the first two interfaces, body y", "m", 0);
+    body_out(&mut vars, "body.midspan_deflection[2]", "mid-span deflection relative to the chord of the first two interfaces, body z", "m", 1);
+    body_out(&mut vars, "body.elongation", "change of the distance between the first two interfaces", "m", 2);
+    body_out(&mut vars, "body.T_max", "maximum nodal temperature", "K", 3);
+    body_out(&mut vars, "body.T_mean", "heat-capacity-weighted mean temperature", "K", 4);
     vars
 }

@@ -412,7 +412,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return Err(err(format!("fmuGUID {guid} does not match the resources at {} ({expected})", dir.display())));
         }
         let body = resources::load_body(&dir).map_err(err)?;
-        let model = Model::new(body).map_err(err)?;
+        let model = Model::new(&body).map_err(err)?;
         Ok(Box::new(Instance {
             magic: MAGIC,
             name: cname.clone(),

@@ -1,11 +1,11 @@
 //! The FMI unit: FMI 2.0 (Model Exchange and Co-Simulation) C ABI kept thin over a model
 //! core, plus the model-description writer and FMU packaging. FMI 3.0 comes next.
 //!
-//! * [`core`] — the model (variable table, free-body ODE, implicit CS integrator,
+//! * [`core`] — the model over `body::FreeBody` (variable table, implicit CS integrator,
 //!   snapshots), no FMI types;
 //! * [`fmi2`] — the 44 exported `fmi2…` functions and the FMI 2 state machine;
 //! * [`description`] — `modelDescription.xml` from the variable table;
-//! * [`resources`] — the body file an FMU carries and the GUID derived from it;
+//! * [`resources`] — the reduced-body file an FMU carries and the GUID derived from it;
 //! * [`package`] — writes the `.fmu` zip.
 
 pub mod core;
@@ -14,7 +14,7 @@ pub mod fmi2;
 pub mod package;
 pub mod resources;
 
-pub use package::package;
+pub use package::{package, package_body};
 
 /// The FMI model identifier: the library name (`binaries/linux64/thermoflex.so`).
 pub const MODEL_IDENTIFIER: &str = "thermoflex";

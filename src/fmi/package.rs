@@ -1,47 +1,81 @@
 //! Writes a standard FMI 2.0 `.fmu` archive: `modelDescription.xml`,
-//! `binaries/linux64/thermoflex.so`, `resources/` (the body file) and a short
+//! `binaries/linux64/thermoflex.so`, `resources/` (the reduced body file) and a short
 //! `documentation/index.html`.
 
 use super::core::Model;
 use super::description::{escape, model_description};
 use super::{FmiError, MODEL_IDENTIFIER, resources};
+use crate::reduction::{ReducedBody, file};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Package an FMU at `out` from the body files in `resources_dir` and the cdylib `library`
-/// (the `libthermoflex.so` built by cargo, see [`find_library`]). `name` is the modelName.
-pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path) -> Result<(), FmiError> {
-    let body = resources::load_body(resources_dir).map_err(FmiError::Body)?;
-    let model = Model::new(body).map_err(FmiError::Body)?;
-    let guid = resources::guid(resources_dir).map_err(FmiError::Body)?;
-    let l = model.layout();
-    let summary = format!(
-        "thermoflex body {name}: {} structural coordinates, {} markers, {} continuous states",
-        l.n_f,
-        l.n_markers,
-        l.n_x()
-    );
-    let xml = model_description(&model, &guid, name, &summary);
+/// Package an FMU at `out` from the body file in `resources_dir` (and any other files
+/// there) and the cdylib `library` (the `libthermoflex.so` built by cargo, see
+/// [`find_library`]). `name` is the modelName. Returns the model description written.
+pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
     };
-    let zerr = |source| FmiError::Zip { path: out.to_path_buf(), source };
-    let lib = std::fs::read(library).map_err(io(library))?;
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), xml.into_bytes()),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), lib),
-        ("documentation/index.html".into(), documentation(name, &summary).into_bytes()),
-    ];
     let mut entries: Vec<PathBuf> = std::fs::read_dir(resources_dir)
         .map_err(io(resources_dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.is_file())
         .collect();
     entries.sort();
+    let mut res = Vec::new();
     for p in entries {
         let bytes = std::fs::read(&p).map_err(io(&p))?;
-        let file = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        res.push((p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), bytes));
+    }
+    let body = resources::load_body(resources_dir).map_err(FmiError::Body)?;
+    write_fmu(&body, &res, library, name, out)
+}
+
+/// Package an FMU at `out` for the reduced body `body` (stored as `resources/body.tfbody`);
+/// see [`package`]. Returns the model description written.
+pub fn package_body(body: &ReducedBody, library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
+    let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
+    write_fmu(body, &res, library, name, out)
+}
+
+/// The `modelDescription.xml` of the FMU [`package_body`] writes for `body`.
+pub fn model_description_of(body: &ReducedBody, name: &str) -> Result<String, FmiError> {
+    let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
+    Ok(describe(body, &res, name)?.0)
+}
+
+/// Model description and documentation summary for `body` with resources `res`.
+fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str) -> Result<(String, String), FmiError> {
+    let model = Model::new(body).map_err(FmiError::Body)?;
+    let guid = resources::guid_of(res);
+    let l = model.layout();
+    let summary = format!(
+        "thermoflex body {name}: {} structural coordinates, {} thermal states, {} interfaces, {} thermal patches, {} continuous states",
+        l.n_f,
+        l.n_z,
+        l.n_markers,
+        l.n_patches,
+        l.n_x()
+    );
+    Ok((model_description(&model, &guid, name, &summary), summary))
+}
+
+fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
+    let (xml, summary) = describe(body, res, name)?;
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| FmiError::Io { path, source }
+    };
+    let zerr = |source| FmiError::Zip { path: out.to_path_buf(), source };
+    let lib = std::fs::read(library).map_err(io(library))?;
+    let mut files: Vec<(String, &[u8])> = vec![
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &lib),
+    ];
+    let doc = documentation(name, &summary);
+    files.push(("documentation/index.html".into(), doc.as_bytes()));
+    for (file, bytes) in res {
         files.push((format!("resources/{file}"), bytes));
     }
     let f = std::fs::File::create(out).map_err(io(out))?;
@@ -52,7 +86,7 @@ pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path) -> 
         zip.write_all(bytes).map_err(io(out))?;
     }
     zip.finish().map_err(zerr)?;
-    Ok(())
+    Ok(xml)
 }
 
 /// The cdylib to package: `libthermoflex.so` next to the running executable or in its
@@ -67,9 +101,10 @@ fn documentation(name: &str, summary: &str) -> String {
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{n}</title></head><body>\n<h1>{n}</h1>\n<p>{s}.</p>\n\
 <p>A thermoflex FMU (FMI 2.0, Model Exchange and Co-Simulation): a free body in the floating frame of reference. \
-States: frame position <code>R</code>, Euler parameters <code>theta</code>, structural coordinates <code>p_f</code> and their velocities. \
-Inputs: force and moment (global axes) at each marker. Outputs: position, velocity, rotation matrix and angular velocity of each marker; \
-they depend on the states only (no direct feedthrough). Parameters: initial state (<code>R0</code>, <code>theta0</code>, …), gravity <code>g</code>, \
+States: frame position <code>R</code>, Euler parameters <code>theta</code>, structural coordinates <code>p_f</code>, their velocities, and the thermal states <code>z</code>. \
+Inputs: force and moment (global axes) at each marker; per thermal patch its prescribed temperature, heat flux or ambient temperature (absolute K, W/m2). \
+Outputs: position, velocity, rotation matrix and angular velocity of each marker, the mid-span deflection, the elongation, the maximum and mean temperature; \
+no output depends on a force or moment input (no direct feedthrough); through thermal expansion they depend on the prescribed patch temperatures. Parameters: initial state (<code>R0</code>, <code>theta0</code>, …), gravity <code>g</code>, \
 and the Co-Simulation internal step <code>solver.step</code> (2-stage L-stable SDIRK, the last internal step shortened to land on the communication point).</p>\n\
 </body></html>\n",
         n = escape(name),
