@@ -1,14 +1,14 @@
-//! Writes the FMU of the test body ([`RigidBodySpec::example`]: a rigid body with two
-//! markers, centre of mass off the frame origin) so that the Python and C tests have an FMU to load:
+//! Writes the FMU of the default scene's rod (reduced here, a few seconds) so that the
+//! Python and C tests have an FMU to load:
 //!
 //!     cargo run --example make_test_fmu -- OUT.fmu [LIBRARY.so] [--unpack DIR]
 //!
 //! LIBRARY defaults to the libthermoflex.so cargo built next to this example. With
 //! `--unpack DIR` the archive is also extracted into DIR (for hosts that want a directory).
+//! The same FMU as `thermoflex fmu -o OUT.fmu`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use thermoflex::fmi::package::find_library;
-use thermoflex::fmi::resources::{RigidBodySpec, write_rigid_body};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -33,11 +33,10 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let res = std::env::temp_dir().join(format!("thermoflex-test-body-{}", std::process::id()));
     let run = || -> Result<(), String> {
-        std::fs::create_dir_all(&res).map_err(|e| format!("{}: {e}", res.display()))?;
-        write_rigid_body(&res, &RigidBodySpec::example())?;
-        thermoflex::fmi::package(&res, &library, "thermoflex_test_body", out).map_err(|e| e.to_string())?;
+        let scene = thermoflex::scene::default_scene();
+        let (body, _) = thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).map_err(|e| e.to_string())?;
+        thermoflex::fmi::package_body(&body, &library, &scene.name, out).map_err(|e| e.to_string())?;
         if let Some(dir) = &unpack {
             let f = std::fs::File::open(out).map_err(|e| format!("{}: {e}", out.display()))?;
             let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
@@ -45,9 +44,7 @@ fn main() {
         }
         Ok(())
     };
-    let r = run();
-    let _ = std::fs::remove_dir_all(&res);
-    if let Err(e) = r {
+    if let Err(e) = run() {
         eprintln!("make_test_fmu: {e}");
         std::process::exit(1);
     }

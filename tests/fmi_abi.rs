@@ -8,7 +8,9 @@ use std::path::PathBuf;
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 use thermoflex::fmi::fmi2::*;
-use thermoflex::fmi::resources::{RigidBodySpec, guid, write_rigid_body};
+use thermoflex::fmi::resources::guid;
+
+mod fmi_common;
 
 /// Receives the messages. Rust cannot define a C-variadic function, so this takes the one
 /// `%s` argument the FMU always passes explicitly; on the System V x86-64 and AArch64 Linux
@@ -27,8 +29,7 @@ struct Fixture {
 impl Fixture {
     fn new(tag: &str) -> Fixture {
         let dir = std::env::temp_dir().join(format!("thermoflex-abi-{tag}-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        write_rigid_body(&dir, &RigidBodySpec::example()).unwrap();
+        fmi_common::write_default_resources(&dir);
         let guid = CString::new(guid(&dir).unwrap()).unwrap();
         let uri = CString::new(format!("file://{}", dir.display()).replace(' ', "%20")).unwrap();
         Fixture { dir, guid, uri }
@@ -93,14 +94,14 @@ fn illegal_call_sequences_are_errors_with_messages() {
     let f = Fixture::new("seq");
     let me = Inst::new(&f, fmi2ModelExchange);
     let cs = Inst::new(&f, fmi2CoSimulation);
-    let mut x = [0.0; 13];
+    let mut x = vec![0.0; n_states()];
     let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 0, terminateSimulation: 0, nominalsOfContinuousStatesChanged: 0, valuesOfContinuousStatesChanged: 0, nextEventTimeDefined: 0, nextEventTime: 0.0 };
     unsafe {
         me.expect_error(fmi2ExitInitializationMode(me.c), "fmi2ExitInitializationMode", "Instantiated");
-        me.expect_error(fmi2GetDerivatives(me.c, x.as_mut_ptr(), 13), "fmi2GetDerivatives", "Instantiated");
+        me.expect_error(fmi2GetDerivatives(me.c, x.as_mut_ptr(), x.len()), "fmi2GetDerivatives", "Instantiated");
         me.expect_error(fmi2Terminate(me.c), "fmi2Terminate", "Instantiated");
         me.init();
-        me.expect_error(fmi2SetContinuousStates(me.c, x.as_ptr(), 13), "fmi2SetContinuousStates", "EventMode");
+        me.expect_error(fmi2SetContinuousStates(me.c, x.as_ptr(), x.len()), "fmi2SetContinuousStates", "EventMode");
         me.init();
         me.expect_error(fmi2EnterEventMode(me.c), "fmi2EnterEventMode", "EventMode");
         me.init();
@@ -191,13 +192,19 @@ fn co_simulation_status_and_state() {
         assert_eq!(fmi2SerializedFMUstateSize(cs.c, fs, &mut size), fmi2OK);
         let mut bytes = vec![0 as c_char; size];
         assert_eq!(fmi2SerializeFMUstate(cs.c, fs, bytes.as_mut_ptr(), size), fmi2OK);
+        let n = n_states();
+        let elongation = vr_of(&f, "body.elongation");
+        let hot = vr_of(&f, "patch.hot_band.temperature");
         let run = || {
-            let mut x = [0.0; 13];
+            let mut x = vec![0.0; n + 1];
+            // Heat the band: the rod expands, so the numbers differ from the start.
+            assert_eq!(fmi2SetReal(cs.c, &hot, 1, &393.15), fmi2OK);
             for k in 10..20 {
                 assert_eq!(fmi2DoStep(cs.c, k as f64 * 0.01, 0.01, fmi2True), fmi2OK);
             }
-            let vrs: Vec<u32> = (0..13).collect();
-            assert_eq!(fmi2GetReal(cs.c, vrs.as_ptr(), 13, x.as_mut_ptr()), fmi2OK);
+            let mut vrs: Vec<u32> = (0..n as u32).collect();
+            vrs.push(elongation);
+            assert_eq!(fmi2GetReal(cs.c, vrs.as_ptr(), n + 1, x.as_mut_ptr()), fmi2OK);
             x
         };
         let a = run();
@@ -205,7 +212,7 @@ fn co_simulation_status_and_state() {
         assert_eq!(fmi2DeSerializeFMUstate(cs.c, bytes.as_ptr(), size, &mut fs2), fmi2OK);
         assert_eq!(fmi2SetFMUstate(cs.c, fs2), fmi2OK);
         assert_eq!(run(), a);
-        assert!((a[2] + 0.5 * 9.81 * 0.2 * 0.2).abs() < 1e-12, "free fall z(0.2) = {}", a[2]);
+        assert!(a[n] > 0.0, "a heated rod must lengthen: elongation {}", a[n]);
         assert_eq!(fmi2FreeFMUstate(cs.c, &mut fs), fmi2OK);
         assert_eq!(fmi2FreeFMUstate(cs.c, &mut fs2), fmi2OK);
         cs.expect_error(fmi2SerializeFMUstate(cs.c, fs, bytes.as_mut_ptr(), size), "fmi2SerializeFMUstate", "null");
@@ -218,17 +225,17 @@ fn instances_in_threads_match_one_alone() {
     let run = |moment: f64| -> Vec<f64> {
         let cs = Inst::new(&f, fmi2CoSimulation);
         let names: Vec<&str> = vec!["marker[2].moment[1]", "marker[2].force[2]"];
-        let md = thermoflex::fmi::core::Model::new(thermoflex::fmi::resources::load_body(&f.dir).unwrap()).unwrap();
-        let vrs: Vec<u32> = names.iter().map(|n| md.variables().iter().find(|v| v.name == *n).unwrap().value_reference).collect();
+        let vrs: Vec<u32> = names.iter().map(|n| vr_of(&f, n)).collect();
+        let n = n_states();
         let mut out = Vec::new();
         unsafe {
             cs.init();
             assert_eq!(fmi2SetReal(cs.c, vrs.as_ptr(), 2, [moment, 3.0 * moment].as_ptr()), fmi2OK);
-            let mut x = [0.0; 13];
-            let all: Vec<u32> = (0..13).collect();
-            for k in 0..200 {
+            let mut x = vec![0.0; n];
+            let all: Vec<u32> = (0..n as u32).collect();
+            for k in 0..20 {
                 assert_eq!(fmi2DoStep(cs.c, k as f64 * 0.005, 0.005, fmi2True), fmi2OK);
-                assert_eq!(fmi2GetReal(cs.c, all.as_ptr(), 13, x.as_mut_ptr()), fmi2OK);
+                assert_eq!(fmi2GetReal(cs.c, all.as_ptr(), n, x.as_mut_ptr()), fmi2OK);
                 out.extend_from_slice(&x);
             }
         }
@@ -242,6 +249,20 @@ fn instances_in_threads_match_one_alone() {
     });
     assert_eq!(threaded, alone);
     assert_ne!(alone[0], alone[1]);
+}
+
+/// The default rod's model (for value references and sizes).
+fn model() -> &'static thermoflex::fmi::core::Model {
+    static M: std::sync::OnceLock<thermoflex::fmi::core::Model> = std::sync::OnceLock::new();
+    M.get_or_init(|| thermoflex::fmi::core::Model::new(fmi_common::default_body()).unwrap())
+}
+
+fn n_states() -> usize {
+    model().n_states()
+}
+
+fn vr_of(_f: &Fixture, name: &str) -> u32 {
+    model().variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
 }
 
 #[test]

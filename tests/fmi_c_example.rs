@@ -1,11 +1,13 @@
 //! examples/c/main.c builds against include/thermoflex.h with `cc -Werror`, links the cdylib,
-//! runs a free fall through Model Exchange and Co-Simulation and checks it against the
-//! closed form (the program's exit status); under valgrind too when it is installed.
+//! runs the default scene's rod through Model Exchange (free translation against the closed
+//! form) and Co-Simulation (heated band: the rod lengthens), the program's exit status
+//! telling; under valgrind too when it is installed.
+
+mod fmi_common;
 
 use std::path::Path;
 use std::process::Command;
 use thermoflex::fmi::package::{find_library, package};
-use thermoflex::fmi::resources::{RigidBodySpec, write_rigid_body};
 
 #[test]
 fn c_program_runs_the_fmu() {
@@ -15,10 +17,9 @@ fn c_program_runs_the_fmu() {
     let tmp = std::env::temp_dir().join(format!("thermoflex-c-example-{}", std::process::id()));
     let res = tmp.join("res");
     let unpacked = tmp.join("fmu");
-    std::fs::create_dir_all(&res).unwrap();
-    write_rigid_body(&res, &RigidBodySpec::example()).unwrap();
+    fmi_common::write_default_resources(&res);
     let fmu = tmp.join("t.fmu");
-    package(&res, &lib, "thermoflex_test_body", &fmu).unwrap();
+    package(&res, &lib, "slider_crank_heated", &fmu).unwrap();
     zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap().extract(&unpacked).unwrap();
 
     let exe = tmp.join("fmi_c_example");

@@ -1,17 +1,20 @@
 /* A C host for the thermoflex FMU, linked against the library through include/thermoflex.h.
  *
  * Build and run (from the repository root, after `cargo build` and
- * `cargo run --example make_test_fmu -- /tmp/t.fmu --unpack /tmp/t`):
+ * `cargo run --example make_test_fmu -- /tmp/t.fmu --unpack /tmp/t`, which packages the
+ * default scene's rod):
  *
  *   cc -std=c99 -Wall -Wextra -Werror -Iinclude examples/c/main.c -Ltarget/debug -lthermoflex \
  *      -Wl,-rpath,$PWD/target/debug -lm -o target/fmi_c_example
  *   target/fmi_c_example /tmp/t
  *
  * It instantiates the model from the unpacked FMU directory (resource location URI),
- * integrates a free fall with its own explicit RK4 loop through the Model Exchange functions
- * (SetTime / SetContinuousStates / GetDerivatives), runs the same through Co-Simulation
- * (DoStep), checks both against the closed form z = g t^2 / 2, x = v0 t, checks that a bad
- * call returns fmi2Error, and exits 0 only if every check passes.
+ * integrates the free rod translating at V0 along x with its own explicit RK4 loop through
+ * the Model Exchange functions (SetTime / SetContinuousStates / GetDerivatives) and checks
+ * it against the closed form x = x0 + V0 t; through Co-Simulation (DoStep) it heats the hot
+ * band by 100 K and checks that the rod lengthens, by less than the whole rod heated
+ * uniformly would (alpha L 100 K); it checks that a bad call returns fmi2Error, and exits 0
+ * only if every check passes.
  */
 #include "thermoflex.h"
 
@@ -21,8 +24,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define G (-9.81)
 #define V0 1.0
+#define T_HOT (293.15 + 100.0)
+#define UNIFORM_BOUND (1.2e-5 * 0.3 * 100.0)
 #define NX_MAX 64
 
 static int failures = 0;
@@ -87,11 +91,14 @@ int main(int argc, char **argv) {
     char path[4096], uri[4200], guid[128];
     char *xml;
     fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
-    fmi2ValueReference vr_z, vr_v0, vr_bad = 999999;
+    fmi2ValueReference vr_x, vr_v0, vr_hot, vr_el, vr_bad = 999999;
     fmi2Component me, cs;
     fmi2EventInfo info;
-    double x[NX_MAX], k[4][NX_MAX], xt[NX_MAX], z, t = 0.0, h = 0.01, err_me = 0.0, err_x = 0.0, err_cs = 0.0;
-    size_t nx = 13, i;
+    double x[NX_MAX], k[4][NX_MAX], xt[NX_MAX], px, px0 = 0.0, el = 0.0, el_prev = 0.0, t = 0.0, h = 0.01, err_me = 0.0;
+    double t_hot = T_HOT;
+    const char *p;
+    size_t nx = 0, i;
+    int grows = 1;
     int step, s;
     fmi2Boolean enter_event, terminate;
 
@@ -103,11 +110,16 @@ int main(int argc, char **argv) {
     xml = read_file(path);
     if (!xml) { fprintf(stderr, "cannot read %s\n", path); return 2; }
     if (!attribute_after(xml, "<fmiModelDescription", "guid", guid, sizeof guid) ||
-        !value_reference(xml, "marker[1].position[3]", &vr_z) ||
-        !value_reference(xml, "R_dot0[1]", &vr_v0)) {
+        !value_reference(xml, "marker[1].position[1]", &vr_x) ||
+        !value_reference(xml, "R_dot0[1]", &vr_v0) ||
+        !value_reference(xml, "patch.hot_band.temperature", &vr_hot) ||
+        !value_reference(xml, "body.elongation", &vr_el)) {
         fprintf(stderr, "modelDescription.xml lacks the guid or a variable\n");
         return 2;
     }
+    /* One `derivative=` attribute per continuous state. */
+    for (p = strstr(xml, " derivative=\""); p; p = strstr(p + 1, " derivative=\"")) nx++;
+    if (nx == 0 || nx > NX_MAX) { fprintf(stderr, "%zu states: not 1..%d\n", nx, NX_MAX); return 2; }
     snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
     printf("thermoflex %s, platform %s, guid %s\n", fmi2GetVersion(), fmi2GetTypesPlatform(), guid);
 
@@ -125,6 +137,7 @@ int main(int argc, char **argv) {
     check(fmi2NewDiscreteStates(me, &info) == fmi2OK && !info.newDiscreteStatesNeeded, "fmi2NewDiscreteStates");
     check(fmi2EnterContinuousTimeMode(me) == fmi2OK, "fmi2EnterContinuousTimeMode");
     check(fmi2GetContinuousStates(me, x, nx) == fmi2OK, "fmi2GetContinuousStates");
+    fmi2GetReal(me, &vr_x, 1, &px0);
     for (step = 0; step < 100; step++) {
         for (s = 0; s < 4; s++) {
             double c = s == 0 ? 0.0 : (s == 3 ? 1.0 : 0.5);
@@ -138,14 +151,13 @@ int main(int argc, char **argv) {
         fmi2SetTime(me, t);
         fmi2SetContinuousStates(me, x, nx);
         fmi2CompletedIntegratorStep(me, fmi2True, &enter_event, &terminate);
-        fmi2GetReal(me, &vr_z, 1, &z);
-        err_me = fmax(err_me, fabs(z - 0.5 * G * t * t));
-        err_x = fmax(err_x, fabs(x[0] - V0 * t));
+        fmi2GetReal(me, &vr_x, 1, &px);
+        err_me = fmax(err_me, fabs(px - (px0 + V0 * t)));
     }
-    printf("ME RK4, h = %g: t = %g, z = %.15g (closed form %.15g), max |error| = %.3g m\n", h, t, z, 0.5 * G * t * t, err_me);
-    /* RK4 is exact for a quadratic: only round-off remains. */
-    check(err_me < 1e-12 && err_x < 1e-12, "free fall (ME, RK4) matches the closed form to 1e-12 m");
-    check(fmi2GetReal(me, &vr_bad, 1, &z) == fmi2Error, "unknown value reference gives fmi2Error");
+    printf("ME RK4, h = %g, %zu states: t = %g, marker 1 x = %.15g (closed form %.15g), max |error| = %.3g m\n", h, nx, t, px, px0 + V0 * t, err_me);
+    /* A rigid translation is a straight line, which RK4 integrates exactly: only round-off remains. */
+    check(err_me < 1e-12, "free translation (ME, RK4) matches the closed form to 1e-12 m");
+    check(fmi2GetReal(me, &vr_bad, 1, &px) == fmi2Error, "unknown value reference gives fmi2Error");
     check(fmi2Reset(me) == fmi2OK, "fmi2Reset after the error");
     fmi2FreeInstance(me);
 
@@ -156,14 +168,16 @@ int main(int argc, char **argv) {
     fmi2SetupExperiment(cs, fmi2False, 0.0, 0.0, fmi2False, 0.0);
     fmi2EnterInitializationMode(cs);
     fmi2ExitInitializationMode(cs);
-    for (step = 0; step < 50; step++) {
-        t = step * 0.02;
-        if (fmi2DoStep(cs, t, 0.02, fmi2True) != fmi2OK) { check(0, "fmi2DoStep"); return 1; }
-        fmi2GetReal(cs, &vr_z, 1, &z);
-        err_cs = fmax(err_cs, fabs(z - 0.5 * G * (t + 0.02) * (t + 0.02)));
+    check(fmi2SetReal(cs, &vr_hot, 1, &t_hot) == fmi2OK, "set patch.hot_band.temperature");
+    for (step = 0; step < 10; step++) {
+        t = step * 0.005;
+        if (fmi2DoStep(cs, t, 0.005, fmi2True) != fmi2OK) { check(0, "fmi2DoStep"); return 1; }
+        fmi2GetReal(cs, &vr_el, 1, &el);
+        if (!(el > el_prev)) grows = 0;
+        el_prev = el;
     }
-    printf("CS SDIRK2: t = 1, z = %.15g, max |error| = %.3g m\n", z, err_cs);
-    check(err_cs < 1e-11, "free fall (CS) matches the closed form to 1e-11 m");
+    printf("CS SDIRK2, hot band at %g K: t = 0.05 s, elongation = %.6g m (uniform bound %.3g m)\n", T_HOT, el, UNIFORM_BOUND);
+    check(grows && el > 0.0 && el < UNIFORM_BOUND, "heated rod lengthens (CS), below the uniform-heating bound");
     check(fmi2Terminate(cs) == fmi2OK, "fmi2Terminate");
     fmi2FreeInstance(cs);
     free(xml);

@@ -1,11 +1,13 @@
 //! The `thermoflex` command-line tool: one subcommand per job, each in its own file.
 //!
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
+//! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
 
 mod common;
+mod fmu;
 mod reduce;
 
 use clap::{Parser, Subcommand};
@@ -22,12 +24,15 @@ struct Cli {
 enum Command {
     /// Build and save the reduced body of a scene and print a report.
     Reduce(reduce::Args),
+    /// Reduce a scene (or load a body file) and package it as an FMI 2.0 FMU.
+    Fmu(fmu::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Reduce(args) => reduce::run(args),
+        Command::Fmu(args) => fmu::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

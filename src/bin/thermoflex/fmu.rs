@@ -1,0 +1,64 @@
+//! `thermoflex fmu [SCENE] -o X.fmu`: reduce the scene (or load `--body FILE`) and package
+//! it as an FMI 2.0 FMU (Model Exchange and Co-Simulation); `--write-model-description F`
+//! also writes the generated `modelDescription.xml` to F (how `modelDescription/` in the
+//! repository is regenerated).
+
+use crate::common;
+use std::path::PathBuf;
+use thermoflex::fmi;
+use thermoflex::reduction::{self, Stage};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (TOML); the built-in default scene when absent.
+    scene: Option<PathBuf>,
+    /// The FMU to write.
+    #[arg(short = 'o', long = "out")]
+    out: PathBuf,
+    /// Use this reduced body file (from `thermoflex reduce`) instead of reducing the scene.
+    #[arg(long)]
+    body: Option<PathBuf>,
+    /// The cdylib to package (default: libthermoflex.so next to this executable).
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// Also write the model description to this file.
+    #[arg(long)]
+    write_model_description: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let (scene, base) = common::read_scene(args.scene.as_deref())?;
+    let body = match &args.body {
+        Some(p) => reduction::file::load(p).map_err(|e| e.to_string())?,
+        None => {
+            let bar = common::progress_bar(Stage::ALL.len() as u64, "reduce");
+            let (body, _) = reduction::reduce(&scene, &base, &mut |stage| {
+                bar.set_position(Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as u64);
+                bar.set_message(stage.label());
+            })
+            .map_err(|e| e.to_string())?;
+            bar.finish_and_clear();
+            body
+        }
+    };
+    let library = match args.library.clone().or_else(fmi::package::find_library) {
+        Some(l) => l,
+        None => {
+            return Err("libthermoflex.so was not found next to the executable (build it with `cargo build`) — pass it with --library".into());
+        }
+    };
+    let xml = fmi::package_body(&body, &library, &scene.name, &args.out).map_err(|e| e.to_string())?;
+    if let Some(p) = &args.write_model_description {
+        std::fs::write(p, &xml).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        println!("wrote {}", p.display());
+    }
+    println!(
+        "thermoflex fmu: {} → {} ({} structural coordinates, {} thermal coordinates, library {})",
+        scene.name,
+        args.out.display(),
+        body.n_f,
+        body.n_t,
+        library.display()
+    );
+    Ok(())
+}

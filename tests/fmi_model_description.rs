@@ -1,0 +1,35 @@
+//! modelDescription/modelDescription.xml is the default scene's generated model description:
+//! regenerate it from the built-in default scene and fail if the committed copy differs.
+//! The GUID is a content hash of the reduced body, so this also fails when the reduction's
+//! numbers change.
+
+mod fmi_common;
+
+use thermoflex::fmi::package::model_description_of;
+
+#[test]
+fn committed_model_description_is_current() {
+    let xml = model_description_of(fmi_common::default_body(), &thermoflex::scene::default_scene().name).unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/modelDescription.xml");
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    if committed != xml {
+        let fresh = std::env::temp_dir().join(format!("thermoflex-modelDescription-{}.xml", std::process::id()));
+        let _ = std::fs::write(&fresh, &xml);
+        panic!(
+            "{} is stale (the fresh one is at {}). Regenerate it with\n    cargo run -- fmu -o /tmp/default.fmu --write-model-description modelDescription/modelDescription.xml",
+            path.display(),
+            fresh.display()
+        );
+    }
+}
+
+#[test]
+fn guid_is_deterministic_and_content_addressed() {
+    let body = fmi_common::default_body();
+    let a = model_description_of(body, "x").unwrap();
+    assert_eq!(a, model_description_of(body, "x").unwrap());
+    let mut other = body.clone();
+    other.k_ff[(0, 0)] *= 1.0 + 1e-12;
+    let guid = |xml: &str| xml.split("guid=\"").nth(1).unwrap().split('"').next().unwrap().to_string();
+    assert_ne!(guid(&a), guid(&model_description_of(&other, "x").unwrap()));
+}
