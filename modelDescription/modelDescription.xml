@@ -14,6 +14,8 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="K"><BaseUnit K="1"/></Unit>
+    <Unit name="W/m2"><BaseUnit kg="1" s="-3"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal calls, bad arguments, failed evaluations"/>

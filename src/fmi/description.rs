@@ -7,19 +7,21 @@ use super::MODEL_IDENTIFIER;
 use super::core::{Causality, Dep, Initial, Model, Slot, Variability};
 use std::fmt::Write;
 
-/// Units used by the variable table, with their SI base-unit exponents (kg, m, s, rad).
-const UNITS: &[(&str, [i32; 4])] = &[
-    ("1", [0, 0, 0, 0]),
-    ("1/s", [0, 0, -1, 0]),
-    ("1/s2", [0, 0, -2, 0]),
-    ("m", [0, 1, 0, 0]),
-    ("m/s", [0, 1, -1, 0]),
-    ("m/s2", [0, 1, -2, 0]),
-    ("rad/s", [0, 0, -1, 1]),
-    ("rad/s2", [0, 0, -2, 1]),
-    ("N", [1, 1, -2, 0]),
-    ("N.m", [1, 2, -2, 0]),
-    ("s", [0, 0, 1, 0]),
+/// Units used by the variable table, with their SI base-unit exponents (kg, m, s, K, rad).
+const UNITS: &[(&str, [i32; 5])] = &[
+    ("1", [0, 0, 0, 0, 0]),
+    ("1/s", [0, 0, -1, 0, 0]),
+    ("1/s2", [0, 0, -2, 0, 0]),
+    ("m", [0, 1, 0, 0, 0]),
+    ("m/s", [0, 1, -1, 0, 0]),
+    ("m/s2", [0, 1, -2, 0, 0]),
+    ("rad/s", [0, 0, -1, 0, 1]),
+    ("rad/s2", [0, 0, -2, 0, 1]),
+    ("N", [1, 1, -2, 0, 0]),
+    ("N.m", [1, 2, -2, 0, 0]),
+    ("s", [0, 0, 1, 0, 0]),
+    ("K", [0, 0, 0, 1, 0]),
+    ("W/m2", [1, 0, -3, 0, 0]),
 ];
 
 /// Escape text for an XML attribute value.
@@ -75,9 +77,9 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" completedIntegratorStepNotNeeded="true" {caps}/>"#);
     let _ = writeln!(w, r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" {caps}/>"#);
     let _ = writeln!(w, "  <UnitDefinitions>");
-    for (u, [kg, m, s, rad]) in UNITS {
+    for (u, [kg, m, s, kelvin, rad]) in UNITS {
         let mut attrs = String::new();
-        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("K", kelvin), ("rad", rad)] {
             if *e != 0 {
                 let _ = write!(attrs, r#" {k}="{e}""#);
             }

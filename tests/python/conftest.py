@@ -1,6 +1,5 @@
-"""Shared fixtures for the FMU tests: the test FMU (built by
-`cargo run --example make_test_fmu`, or given by THERMOFLEX_TEST_FMU), its extraction and
-the numbers of the test body (examples/make_test_fmu.rs) for the closed forms."""
+"""Shared fixtures for the FMU tests: the test FMU (the default scene's rod, built by
+`cargo run --example make_test_fmu`, or given by THERMOFLEX_TEST_FMU) and its extraction."""
 
 import os
 import pathlib
@@ -10,14 +9,11 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
-# The test body (examples/make_test_fmu.rs): m = 2 kg, centre of mass c = (0.1, 0, 0) m in body
-# axes, inertia about it diag(0.01, 0.05, 0.05) kg m^2; marker 1 at the frame origin, marker 2
-# at (0.3, 0, 0) rotated +90 deg about x.
-MASS = 2.0
-COM = (0.1, 0.0, 0.0)
-J_COM = (0.01, 0.05, 0.05)
-MARKER2 = (0.3, 0.0, 0.0)
-G = -9.81
+# The default scene's rod: steel (alpha = 1.2e-5 1/K), 0.30 m between its interfaces,
+# reference temperature 293.15 K.
+T_REF = 293.15
+ALPHA = 1.2e-5
+LENGTH = 0.30
 
 
 @pytest.fixture(scope="session")
@@ -25,7 +21,7 @@ def fmu_path(tmp_path_factory):
     given = os.environ.get("THERMOFLEX_TEST_FMU")
     if given:
         return given
-    out = tmp_path_factory.mktemp("fmu") / "thermoflex_test_body.fmu"
+    out = tmp_path_factory.mktemp("fmu") / "slider_crank_heated.fmu"
     subprocess.run(["cargo", "run", "-q", "--example", "make_test_fmu", "--", str(out)], cwd=REPO, check=True)
     return str(out)
 

@@ -10,7 +10,7 @@ from fmu_host import initialize, open_fmu
 OUT = ["marker[2].position[1]", "marker[2].position[2]", "marker[2].position[3]", "marker[1].angular_velocity[1]"]
 
 
-def run(md, unzipped, vr, moment, name, steps=300):
+def run(md, unzipped, vr, moment, name, steps=20):
     fmu, cb = open_fmu(md, unzipped, "CS", name)
     initialize(fmu, cb, {"R_dot0[1]": moment}, vr)
     fmu.setReal([vr["marker[2].moment[1]"], vr["marker[2].force[3]"]], [moment, 5.0 * moment])

@@ -12,19 +12,26 @@ def test_model_description_interfaces_and_states(md):
     assert md.modelExchange.modelIdentifier == "thermoflex"
     assert md.coSimulation.modelIdentifier == "thermoflex"
     assert md.modelExchange.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
-    # Rigid test body: R (3) + theta (4) + Rdot (3) + omega (3) = 13 states.
-    assert len(md.derivatives) == 13
+    # Default rod: R (3) + theta (4) + p_f (14) + Rdot (3) + omega (3) + p_f_dot (14) + z (6).
+    assert len(md.derivatives) == 47
     states = [d.variable.derivative.name for d in md.derivatives]
     assert states[:7] == ["R[1]", "R[2]", "R[3]", "theta[1]", "theta[2]", "theta[3]", "theta[4]"]
+    assert states[-6:] == [f"z[{i}]" for i in range(1, 7)]
     # Every state has a positive nominal.
     for d in md.derivatives:
         assert float(d.variable.derivative.nominal) > 0
 
 
 def test_no_direct_feedthrough(md):
-    """Outputs depend on states only, never on the force/moment inputs."""
-    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
-    assert len(inputs) == 12  # two markers, force and moment
+    """No output depends on a force/moment input (the prescribed patch temperature enters
+    p_T directly, so outputs may depend on it, and say so)."""
+    all_inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    # Two markers (force and moment), the hot band's temperature, two ambient temperatures.
+    assert len(all_inputs) == 12 + 3
+    assert {"patch.hot_band.temperature", "patch.air_left.ambient", "patch.air_right.ambient"} <= all_inputs
+    inputs = {n for n in all_inputs if ".force[" in n or ".moment[" in n}
+    t_max = next(o for o in md.outputs if o.variable.name == "body.T_max")
+    assert "patch.hot_band.temperature" in {d.name for d in t_max.dependencies}
     for o in md.outputs:
         assert o.dependencies is not None
         assert not any(d.name in inputs for d in o.dependencies), o.variable.name
