@@ -2,11 +2,13 @@
 //!
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
 //! * `thermoflex simulate [SCENE] [--out DIR]` — the monolithic run: histories, VTK, plots.
+//! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
 
 mod common;
+mod fmu;
 mod reduce;
 mod simulate;
 
@@ -26,6 +28,8 @@ enum Command {
     Reduce(reduce::Args),
     /// Run the scene's mechanism with the monolithic solver: CSV, VTK, PNG plots, summary.
     Simulate(simulate::Args),
+    /// Reduce a scene (or load a body file) and package it as an FMI 2.0 FMU.
+    Fmu(fmu::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +37,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Reduce(args) => reduce::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Fmu(args) => fmu::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
