@@ -6,11 +6,13 @@
 //! * [`fmi2`] — the 44 exported `fmi2…` functions and the FMI 2 state machine;
 //! * [`description`] — `modelDescription.xml` from the variable table;
 //! * [`resources`] — the body file an FMU carries and the GUID derived from it;
-//! * [`package`] — writes the `.fmu` zip.
+//! * [`package`] — writes the `.fmu` zip;
+//! * [`host`] — a host that loads an FMU library and drives it (used by `thermoflex check`).
 
 pub mod core;
 pub mod description;
 pub mod fmi2;
+pub mod host;
 pub mod package;
 pub mod resources;
 

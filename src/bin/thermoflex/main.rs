@@ -1,10 +1,13 @@
 //! The `thermoflex` command-line tool: one subcommand per job, each in its own file.
 //!
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
+//! * `thermoflex check [SCENE] [--out DIR]` — the rod FMU in an external crank-slider loop
+//!   against the monolithic solver; exits non-zero when they disagree.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
 
+mod check;
 mod common;
 mod reduce;
 
@@ -22,12 +25,19 @@ struct Cli {
 enum Command {
     /// Build and save the reduced body of a scene and print a report.
     Reduce(reduce::Args),
+    /// Run the scene's FMU in an external crank-slider loop and compare with the monolithic solver.
+    Check(check::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Reduce(args) => reduce::run(args),
+        Command::Check(args) => match check::run(args) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(2),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
