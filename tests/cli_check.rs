@@ -44,3 +44,66 @@ fn external_loop_agrees_with_monolithic_and_can_fail() {
     assert!(text.contains("FAIL"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The host alone (`thermoflex::fmi::host`) on the default rod FMU: it loads the packaged
+/// library, finds variables and states by name, and its calls reach the model. Closed form:
+/// a free, undeformed rod translating uniformly at Ṙ = (1, 2, 3) m/s with no loads (the
+/// default scene has no gravity) has ẋ = (Ṙ, 0, …, 0) exactly, and explicit Euler through
+/// the host's set-states / get-derivatives loop keeps the marker at R0 + Ṙ t (round-off
+/// tolerance 1e-12 m).
+#[test]
+fn host_drives_the_rod_fmu() {
+    use thermoflex::fmi::host::{ModelExchange, unpack};
+    let dir = std::env::temp_dir().join(format!("thermoflex-host-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let scene = thermoflex::scene::default_scene();
+    let (rb, _) = thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).expect("reduce");
+    let lib = thermoflex::fmi::package::find_library().expect("libthermoflex.so built next to the test");
+    let fmu = dir.join("rod.fmu");
+    thermoflex::fmi::package_body(&rb, &lib, "rod", &fmu).expect("package");
+    let unz = dir.join("unz");
+    unpack(&fmu, &unz).expect("unpack");
+    let mut me = ModelExchange::instantiate(&unz, "host-test").expect("instantiate");
+    let v0 = [1.0, 2.0, 3.0];
+    for (i, v) in v0.iter().enumerate() {
+        let vr = me.vr(&format!("R_dot0[{}]", i + 1)).unwrap();
+        me.set_reals(&[vr], &[*v]).unwrap();
+    }
+    me.setup_experiment(0.0).unwrap();
+    me.enter_initialization_mode().unwrap();
+    me.exit_initialization_mode().unwrap();
+    let n = me.n_states();
+    let names = me.description.state_names.clone();
+    assert_eq!(names.iter().filter(|s| s.starts_with("p_f[")).count(), rb.n_f);
+    let idx = |s: &str| names.iter().position(|n| n == s).expect("state name");
+    let mut dx = vec![0.0; n];
+    me.derivatives(&mut dx).unwrap();
+    for i in 0..3 {
+        assert!((dx[idx(&format!("R[{}]", i + 1))] - v0[i]).abs() < 1e-12, "{dx:?}");
+    }
+    let rest: f64 = dx.iter().enumerate().filter(|(j, _)| !(0..3).any(|i| *j == idx(&format!("R[{}]", i + 1)))).map(|(_, d)| d.abs()).fold(0.0, f64::max);
+    assert!(rest < 1e-9, "derivatives other than Ṙ should vanish, max {rest}");
+    let pos = [me.vr("marker[1].position[1]").unwrap(), me.vr("marker[1].position[2]").unwrap(), me.vr("marker[1].position[3]").unwrap()];
+    let mut p0 = [0.0; 3];
+    me.get_reals(&pos, &mut p0).unwrap();
+    let h = 1e-3;
+    let mut x = me.states().unwrap();
+    for s in 0..100 {
+        me.set_time(s as f64 * h).unwrap();
+        me.set_states(&x).unwrap();
+        me.derivatives(&mut dx).unwrap();
+        for i in 0..n {
+            x[i] += h * dx[i];
+        }
+        me.completed_integrator_step().unwrap();
+    }
+    me.set_states(&x).unwrap();
+    let mut p = [0.0; 3];
+    me.get_reals(&pos, &mut p).unwrap();
+    for i in 0..3 {
+        assert!((p[i] - p0[i] - v0[i] * 0.1).abs() < 1e-12, "marker drifted: {p:?} from {p0:?}");
+    }
+    assert!(me.set_reals(&[u32::MAX], &[0.0]).is_err(), "an unknown value reference must be an error");
+    drop(me);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -315,6 +315,11 @@ fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monol
         start.push((format!("p_f0[{}]", i + 1), *p));
         start.push((format!("p_f_dot0[{}]", i + 1), *pd));
     }
+    // Thermal start state: the monolithic model's consistent z(0).
+    let z0 = solver0.first_order_states_of(ROD);
+    for (i, z) in z0.iter().enumerate() {
+        start.push((format!("z0[{}]", i + 1), *z));
+    }
     let g = match (rb.effects.gravity, scene.loads.gravity) {
         (true, Some(g)) => g,
         _ => [0.0; 3],
@@ -410,23 +415,16 @@ fn solver_slider_x(scene: &Scene, model: &monolithic::SceneModel) -> Result<f64,
     Ok(s.config(thermoflex::mechanism::SLIDER).r.x)
 }
 
-/// The scene's FMU: the one given, or packaged by `thermoflex fmu` into `out`.
-fn scene_fmu(args: &Args, out: &Path, scene: &Scene) -> Result<PathBuf, String> {
+/// The scene's FMU: the one given, or `out/<scene>.fmu` packaged from the reduced body `rb`
+/// with the `libthermoflex.so` next to this executable.
+fn scene_fmu(args: &Args, out: &Path, scene: &Scene, rb: &ReducedBody) -> Result<PathBuf, String> {
     if let Some(f) = &args.fmu {
         return Ok(f.clone());
     }
     let path = out.join(format!("{}.fmu", scene.name));
-    let exe = std::env::current_exe().map_err(|e| format!("cannot find the thermoflex executable: {e}"))?;
-    let mut cmd = std::process::Command::new(exe);
-    cmd.arg("fmu");
-    if let Some(s) = &args.scene {
-        cmd.arg(s);
-    }
-    cmd.arg("-o").arg(&path);
-    let status = cmd.status().map_err(|e| format!("running `thermoflex fmu`: {e}"))?;
-    if !status.success() {
-        return Err(format!("`thermoflex fmu` failed ({status}) packaging {}", path.display()));
-    }
+    let library = thermoflex::fmi::package::find_library()
+        .ok_or("libthermoflex.so not found next to the thermoflex executable (build the crate's cdylib: cargo build)")?;
+    thermoflex::fmi::package_body(rb, &library, &scene.name, &path).map_err(|e| e.to_string())?;
     Ok(path)
 }
 
@@ -450,12 +448,11 @@ pub fn run(args: Args) -> Result<bool, String> {
     };
     let MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, .. } = *spec;
 
-    let fmu_path = scene_fmu(&args, &out, &scene)?;
+    let (rb, _) = reduction::reduce(&scene, &base, &mut |_| {}).map_err(|e| e.to_string())?;
+    let fmu_path = scene_fmu(&args, &out, &scene, &rb)?;
     let unzipped = out.join("check_fmu");
     let _ = std::fs::remove_dir_all(&unzipped);
     host::unpack(&fmu_path, &unzipped).map_err(|e| e.to_string())?;
-
-    let (rb, _) = reduction::reduce(&scene, &base, &mut |_| {}).map_err(|e| e.to_string())?;
     let model = monolithic::build(&scene, &rb).map_err(|e| e.to_string())?;
     let (end, h) = (scene.solver.end_time, scene.solver.step);
 
