@@ -3,10 +3,13 @@
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
 //! * `thermoflex simulate [SCENE] [--out DIR]` — the monolithic run: histories, VTK, plots.
 //! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
+//! * `thermoflex check [SCENE] [--out DIR]` — the rod FMU in an external crank-slider loop
+//!   against the monolithic solver; exits non-zero when they disagree.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
 
+mod check;
 mod common;
 mod fmu;
 mod reduce;
@@ -30,6 +33,8 @@ enum Command {
     Simulate(simulate::Args),
     /// Reduce a scene (or load a body file) and package it as an FMI 2.0 FMU.
     Fmu(fmu::Args),
+    /// Run the scene's FMU in an external crank-slider loop and compare with the monolithic solver.
+    Check(check::Args),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +43,11 @@ fn main() -> ExitCode {
         Command::Reduce(args) => reduce::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Fmu(args) => fmu::run(args),
+        Command::Check(args) => match check::run(args) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(2),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
