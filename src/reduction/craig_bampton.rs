@@ -14,7 +14,7 @@
 //!    interfaces fixed;
 //! 7. reduced matrices and inertia invariants.
 
-use super::eigen::{self, EigenOptions};
+use super::eigen::{self, EigenOptions, EigenProgress};
 use super::linalg::{self, Cholesky};
 use super::{
     FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody,
@@ -96,6 +96,21 @@ pub fn reduce(
     base_dir: &Path,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<(ReducedBody, ReductionReport), ReductionError> {
+    reduce_with_progress(scene, base_dir, &mut |stage, detail| {
+        if detail.is_none() {
+            progress(stage)
+        }
+    })
+}
+
+/// As [`reduce`], with progress inside the eigensolver stages too: `progress(stage, None)`
+/// when a stage starts, then `progress(stage, Some(p))` after each block iteration of the
+/// structural and thermal eigensolvers (`p.converged` of `p.requested` pairs so far).
+pub fn reduce_with_progress(
+    scene: &Scene,
+    base_dir: &Path,
+    progress: &mut dyn FnMut(Stage, Option<EigenProgress>),
+) -> Result<(ReducedBody, ReductionReport), ReductionError> {
     let t_start = Instant::now();
     let mut times = Vec::new();
     let mut clock = Instant::now();
@@ -107,7 +122,7 @@ pub fn reduce(
     let body = &scene.body;
     let settings = &scene.reduction;
 
-    progress(Stage::Mesh);
+    progress(Stage::Mesh, None);
     let mut mesh = fe::build_mesh(&body.mesh, base_dir)?;
     // Face selections are in mesh coordinates: resolve them before moving to the body frame.
     let mut interfaces = Vec::new();
@@ -145,15 +160,15 @@ pub fn reduce(
     check_attached(&mesh, &interfaces)?;
     lap(Stage::Mesh, &mut times, &mut clock);
 
-    progress(Stage::Assembly);
+    progress(Stage::Assembly, None);
     let model = fe::assemble(&mesh, &body.material)?;
     let n_nodes = mesh.nodes.len();
     lap(Stage::Assembly, &mut times, &mut clock);
 
     // ---- thermal part (needed first: the thermally induced modes are driven by B_TT) ----
     let thermal = if effects.heat_conduction {
-        progress(Stage::ThermalModes);
-        let t = reduce_thermal(&mesh, &model, scene, &patches)?;
+        progress(Stage::ThermalModes, None);
+        let t = reduce_thermal(&mesh, &model, scene, &patches, &mut |p| progress(Stage::ThermalModes, Some(p)))?;
         lap(Stage::ThermalModes, &mut times, &mut clock);
         Some(t)
     } else {
@@ -172,7 +187,7 @@ pub fn reduce(
     let mut k_ff = DMatrix::zeros(0, 0);
     let mut k_ft = DMatrix::zeros(0, n_t);
     if elastic || expands {
-        progress(Stage::StructuralConstraintModes);
+        progress(Stage::StructuralConstraintModes, None);
         let k_red = structure.transform(&model.stiffness);
         let parts = structure.partition(&k_red);
         // One factorisation of K_ii (all interfaces fixed) serves the constraint modes, the
@@ -184,14 +199,15 @@ pub fn reduce(
         if elastic {
             let psi = -k_ii_factor.solve(&parts.ic);
             lap(Stage::StructuralConstraintModes, &mut times, &mut clock);
-            progress(Stage::StructuralModes);
+            progress(Stage::StructuralModes, None);
             let m_ii = structure.partition(&structure.transform(&mass_3d(&model.mass))).ii;
-            let pairs = eigen::lowest_eigenpairs_with(
+            let pairs = eigen::lowest_eigenpairs_with_progress(
                 &k_ii_factor,
                 &parts.ii,
                 &m_ii,
                 settings.structural_modes,
-                &EigenOptions::default(),
+                &fe_pencil_options(0.0),
+                &mut |p| progress(Stage::StructuralModes, Some(p)),
             )
             .map_err(|e| ReductionError::Numerics { stage: "structural modes", message: e.to_string() })?;
             frequencies_hz =
@@ -211,7 +227,7 @@ pub fn reduce(
             _ => None,
         };
         if let (Some(load), true) = (&thermal_load, settings.thermally_induced_modes) {
-            progress(Stage::ThermallyInducedModes);
+            progress(Stage::ThermallyInducedModes, None);
             // K_ii Φ_fT = (K_uT B_TT)_i with the interfaces fixed (zero rows at c).
             let x = k_ii_factor.solve(&load.rows(0, structure.n_i()).into_owned());
             structure.scatter_internal(&x, &mut b_ft, 0);
@@ -229,7 +245,7 @@ pub fn reduce(
     let n_f_modes = frequencies_hz.len();
 
     // ---- reduced matrices and invariants ----
-    progress(Stage::ReducedMatrices);
+    progress(Stage::ReducedMatrices, None);
     let mut basis = DMatrix::zeros(n_red, n_f + n_t);
     basis.columns_mut(0, n_f).copy_from(&b_ff);
     basis.columns_mut(n_f, n_t).copy_from(&b_ft);
@@ -529,13 +545,18 @@ impl StructuralDofs {
         Sparse::try_new_from_triplets(self.n_red(), self.n_red(), &trips).expect("indices in range")
     }
 
-    /// Tᵀ B for a dense B over the full dofs (3N × m).
+    /// Tᵀ B for a dense B over the full dofs (3N × m). Column by column on the
+    /// column-major slices: T has one to four entries per row.
     fn transform_rows(&self, b: &DMatrix<f64>) -> DMatrix<f64> {
         let mut out = DMatrix::zeros(self.n_red(), b.ncols());
-        for (full, row) in self.rows.iter().enumerate() {
-            for &(r, c) in row {
-                for j in 0..b.ncols() {
-                    out[(r, j)] += c * b[(full, j)];
+        let (n_full, n_red) = (b.nrows(), self.n_red());
+        if n_red == 0 || n_full == 0 {
+            return out;
+        }
+        for (src, dst) in b.as_slice().chunks_exact(n_full).zip(out.as_mut_slice().chunks_exact_mut(n_red)) {
+            for (row, &x) in self.rows.iter().zip(src) {
+                for &(r, c) in row {
+                    dst[r] += c * x;
                 }
             }
         }
@@ -545,11 +566,13 @@ impl StructuralDofs {
     /// T B: reduced-dof columns to nodal displacement rows (3N × m).
     fn to_nodal(&self, b: &DMatrix<f64>) -> DMatrix<f64> {
         let mut out = DMatrix::zeros(self.rows.len(), b.ncols());
-        for (full, row) in self.rows.iter().enumerate() {
-            for &(r, c) in row {
-                for j in 0..b.ncols() {
-                    out[(full, j)] += c * b[(r, j)];
-                }
+        let (n_full, n_red) = (self.rows.len(), b.nrows());
+        if n_red == 0 || n_full == 0 {
+            return out;
+        }
+        for (src, dst) in b.as_slice().chunks_exact(n_red).zip(out.as_mut_slice().chunks_exact_mut(n_full)) {
+            for (row, y) in self.rows.iter().zip(dst.iter_mut()) {
+                *y = row.iter().map(|&(r, c)| c * src[r]).sum();
             }
         }
         out
@@ -680,6 +703,7 @@ fn reduce_thermal(
     model: &fe::FeModel,
     scene: &Scene,
     patches: &[Patch],
+    progress: &mut dyn FnMut(EigenProgress),
 ) -> Result<ThermalBasis, ReductionError> {
     let n = mesh.nodes.len();
     let settings = &scene.reduction;
@@ -793,12 +817,13 @@ fn reduce_thermal(
         message: format!("K_T,ii cannot be factored: {e}"),
     })?;
     let n_modes_wanted = settings.thermal_modes.min(n_i);
-    let pairs = eigen::lowest_eigenpairs_with(
+    let pairs = eigen::lowest_eigenpairs_with_progress(
         &factor,
         &k_ii,
         &c_ii,
         n_modes_wanted,
-        &EigenOptions { shift, ..EigenOptions::default() },
+        &fe_pencil_options(shift),
+        progress,
     )
     .map_err(|e| ReductionError::Numerics { stage: "thermal modes", message: e.to_string() })?;
     let n_modes = pairs.values.len();
@@ -855,6 +880,16 @@ fn reduce_thermal(
         n_inputs,
         mean,
     })
+}
+
+/// Eigensolver options for an assembled FE pencil. The mass and capacity matrices are
+/// consistent FE matrices with ρ > 0, c > 0 and elements of positive Jacobian (the
+/// assembly refuses anything else), integrated exactly, so they are positive definite by
+/// construction and the Cholesky of M that would prove it (as costly as the factorisation
+/// of K_ii) is skipped; the eigensolver's cheap checks (positive diagonal, yᵀMy > 0 per
+/// block) stay.
+fn fe_pencil_options(shift: f64) -> EigenOptions {
+    EigenOptions { shift, check_mass: false, ..EigenOptions::default() }
 }
 
 fn diag_mean(a: &Sparse) -> f64 {

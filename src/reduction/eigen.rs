@@ -64,11 +64,16 @@ pub struct EigenOptions {
     /// Block size; `None` chooses `min(count + 8, 2 count)`. It must exceed the largest
     /// multiplicity among the wanted eigenvalues.
     pub block_size: Option<usize>,
+    /// Prove M > 0 by a sparse Cholesky of M before iterating (about the cost of the
+    /// factorisation of K − σM). A caller whose M is positive definite by construction
+    /// (a consistent FE mass or capacity matrix of valid elements) may turn it off; the
+    /// cheap checks (positive diagonal, `yᵀMy > 0` for every basis block) stay.
+    pub check_mass: bool,
 }
 
 impl Default for EigenOptions {
     fn default() -> Self {
-        EigenOptions { shift: 0.0, tol: 1e-10, max_iterations: 300, block_size: None }
+        EigenOptions { shift: 0.0, tol: 1e-10, max_iterations: 300, block_size: None, check_mass: true }
     }
 }
 
@@ -128,7 +133,7 @@ pub fn lowest_eigenpairs(
     let shifted = if opts.shift == 0.0 { k.clone() } else { linalg::sparse_add(k, -opts.shift, m) };
     let factor = Cholesky::new(&shifted)
         .map_err(|source| EigenError::ShiftNotBelowSpectrum { shift: opts.shift, source })?;
-    block_lanczos(&factor, k, m, count, opts)
+    block_lanczos(&factor, k, m, count, opts, &mut |_| {})
 }
 
 /// As [`lowest_eigenpairs`], reusing a factorisation `factor` of `K − σM` with
@@ -150,7 +155,43 @@ pub fn lowest_eigenpairs_with(
     if use_dense(n, count) {
         return dense_eigenpairs(k, m, count);
     }
-    block_lanczos(factor, k, m, count, opts)
+    block_lanczos(factor, k, m, count, opts, &mut |_| {})
+}
+
+/// Progress of the block Lanczos iteration, reported after each block iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EigenProgress {
+    /// Block iterations done.
+    pub iteration: usize,
+    /// Wanted pairs converged so far (consecutively from the lowest).
+    pub converged: usize,
+    /// Pairs wanted.
+    pub requested: usize,
+}
+
+/// As [`lowest_eigenpairs_with`], telling `progress` after every block iteration how many
+/// pairs have converged (the dense path reports once, at the end).
+pub fn lowest_eigenpairs_with_progress(
+    factor: &Cholesky,
+    k: &Sparse,
+    m: &Sparse,
+    count: usize,
+    opts: &EigenOptions,
+    progress: &mut dyn FnMut(EigenProgress),
+) -> Result<Eigenpairs, EigenError> {
+    let n = check_pencil(k, m, count, opts)?;
+    if factor.dim() != n {
+        return Err(EigenError::FactorDimension { factor: factor.dim(), dim: n });
+    }
+    if count == 0 {
+        return Ok(empty(n));
+    }
+    if use_dense(n, count) {
+        let pairs = dense_eigenpairs(k, m, count)?;
+        progress(EigenProgress { iteration: 1, converged: count, requested: count });
+        return Ok(pairs);
+    }
+    block_lanczos(factor, k, m, count, opts, progress)
 }
 
 fn empty(n: usize) -> Eigenpairs {
@@ -260,10 +301,17 @@ fn columns(v: &DMatrix<f64>, from: usize, to: usize) -> DMatrix<f64> {
 }
 
 /// The M-orthonormal basis of the block Lanczos iteration and its projection.
+///
+/// `M V` is stored next to `V` and updated with every linear combination applied to `V`,
+/// so Gram-Schmidt and the in-block orthonormalisation need no product with the sparse M
+/// (measured: those products took about a third of the reduction of a 130k-dof bar).
+/// One sparse product per block iteration remains, `M W` for the new block W = Op F.
 struct Basis<'a> {
     m: &'a Sparse,
     /// n × capacity; columns `0..len` are M-orthonormal.
     v: DMatrix<f64>,
+    /// `M V`, column by column.
+    mv: DMatrix<f64>,
     /// `T = Vᵀ M Op V` over the expanded columns `0..expanded`.
     t: DMatrix<f64>,
     len: usize,
@@ -272,115 +320,139 @@ struct Basis<'a> {
     rng: Random,
 }
 
+/// A block of vectors `w` together with `M w`.
+struct Block {
+    w: DMatrix<f64>,
+    mw: DMatrix<f64>,
+}
+
+impl Block {
+    fn new(m: &Sparse, w: DMatrix<f64>) -> Block {
+        let mw = linalg::sparse_times(m, &w);
+        Block { w, mw }
+    }
+
+    fn ncols(&self) -> usize {
+        self.w.ncols()
+    }
+
+    /// The largest M-norm among the columns.
+    fn max_m_norm(&self) -> f64 {
+        (0..self.ncols()).map(|j| self.w.column(j).dot(&self.mw.column(j)).abs().sqrt()).fold(0.0, f64::max)
+    }
+
+    /// Both `w` and `M w` times the small matrix `s` (a change of basis within the block).
+    fn times(&self, s: &DMatrix<f64>) -> Block {
+        Block { w: linalg::mul(&self.w, s), mw: linalg::mul(&self.mw, s) }
+    }
+}
+
+/// `out −= a[:, 0..cols] · c` on faer's kernel.
+fn subtract_product(out: &mut DMatrix<f64>, a: &DMatrix<f64>, cols: usize, c: &DMatrix<f64>) {
+    if cols > 0 && out.ncols() > 0 {
+        faer::linalg::matmul::matmul(
+            linalg::view_mut(out),
+            faer::Accum::Add,
+            basis_view(a, 0, cols),
+            linalg::view(c),
+            -1.0,
+            faer::get_global_parallelism(),
+        );
+    }
+}
+
 impl Basis<'_> {
     fn capacity(&self) -> usize {
         self.v.ncols()
     }
 
-    /// M-inner products `Vᵀ (M w)` given `mw = M w`.
-    fn project(&self, mw: &DMatrix<f64>) -> DMatrix<f64> {
-        let mut c = DMatrix::zeros(self.len, mw.ncols());
-        if self.len > 0 && mw.nrows() > 0 {
-            faer::linalg::matmul::matmul(
-                linalg::view_mut(&mut c),
-                faer::Accum::Replace,
-                basis_view(&self.v, 0, self.len).transpose(),
-                linalg::view(mw),
-                1.0,
-                faer::get_global_parallelism(),
-            );
+    /// One block classical Gram-Schmidt pass of the block against the basis in the
+    /// M-inner product (`c = Vᵀ M w`, `w −= V c`, `M w −= (M V) c`); returns `c`.
+    fn gram_schmidt(&self, b: &mut Block) -> DMatrix<f64> {
+        let mut c = DMatrix::zeros(self.len, b.ncols());
+        if self.len == 0 || b.ncols() == 0 {
+            return c;
         }
+        faer::linalg::matmul::matmul(
+            linalg::view_mut(&mut c),
+            faer::Accum::Replace,
+            basis_view(&self.v, 0, self.len).transpose(),
+            linalg::view(&b.mw),
+            1.0,
+            faer::get_global_parallelism(),
+        );
+        subtract_product(&mut b.w, &self.v, self.len, &c);
+        subtract_product(&mut b.mw, &self.mv, self.len, &c);
         c
     }
 
-    /// `w −= V c`.
-    fn subtract(&self, w: &mut DMatrix<f64>, c: &DMatrix<f64>) {
-        if self.len > 0 {
-            faer::linalg::matmul::matmul(
-                linalg::view_mut(w),
-                faer::Accum::Add,
-                basis_view(&self.v, 0, self.len),
-                linalg::view(c),
-                -1.0,
-                faer::get_global_parallelism(),
-            );
-        }
+    /// M-orthogonalise the block against the whole basis (block classical Gram-Schmidt
+    /// twice: "twice is enough"); returns the accumulated coefficients `Vᵀ M w₀`.
+    fn orthogonalise(&self, b: &mut Block) -> DMatrix<f64> {
+        let first = self.gram_schmidt(b);
+        first + self.gram_schmidt(b)
     }
 
-    /// One block classical Gram-Schmidt pass of the columns of `w` against the basis in
-    /// the M-inner product; returns the coefficients.
-    fn gram_schmidt(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
-        let c = self.project(&linalg::sparse_times(self.m, w));
-        self.subtract(w, &c);
-        c
-    }
-
-    /// M-orthogonalise the columns of `w` against the whole basis (block classical
-    /// Gram-Schmidt twice: "twice is enough"); returns the accumulated coefficients
-    /// `Vᵀ M w₀`.
-    fn orthogonalise(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
-        let first = self.gram_schmidt(w);
-        first + self.gram_schmidt(w)
-    }
-
-    /// Append the columns of `w` (already M-orthogonal to the basis) as a new
-    /// M-orthonormal block, as far as capacity allows. Columns that (nearly) vanish —
-    /// their directions are already in the basis (an invariant subspace was found, e.g.
-    /// one copy of a block-diagonal pencil) — are replaced by random directions, which
-    /// keeps the block full so that no eigenspace is starved. `reference` is the largest
-    /// M-norm of the columns before any orthogonalisation.
-    fn append(&mut self, w: DMatrix<f64>, reference: f64) {
+    /// Append the block (already M-orthogonal to the basis) as a new M-orthonormal block,
+    /// as far as capacity allows. Columns that (nearly) vanish — their directions are
+    /// already in the basis (an invariant subspace was found, e.g. one copy of a
+    /// block-diagonal pencil) — are replaced by random directions, which keeps the block
+    /// full so that no eigenspace is starved. `reference` is the largest M-norm of the
+    /// columns before any orthogonalisation.
+    fn append(&mut self, b: Block, reference: f64) {
         let n = self.v.nrows();
         let room = self.capacity().min(n) - self.len;
-        let mut w = w.columns(0, w.ncols().min(room)).into_owned();
+        let keep = b.ncols().min(room);
+        let mut b = Block { w: b.w.columns(0, keep).into_owned(), mw: b.mw.columns(0, keep).into_owned() };
         let mut reference = reference;
         // Rarely more than one round of random replacements.
         for _ in 0..4 {
-            let wanted = w.ncols();
+            let wanted = b.ncols();
             if wanted == 0 {
                 break;
             }
-            let q = self.orthonormalise(w, reference);
+            let q = self.orthonormalise(b, reference);
             let got = q.ncols();
             let (nrows, start) = (n, self.len);
-            self.v.as_mut_slice()[nrows * start..nrows * (start + got)].copy_from_slice(q.as_slice());
+            self.v.as_mut_slice()[nrows * start..nrows * (start + got)].copy_from_slice(q.w.as_slice());
+            self.mv.as_mut_slice()[nrows * start..nrows * (start + got)].copy_from_slice(q.mw.as_slice());
             self.len += got;
             let missing = (wanted - got).min(self.capacity().min(n) - self.len);
             if missing == 0 {
                 break;
             }
-            w = self.rng.block(n, missing);
-            reference = column_m_norms(self.m, &w).into_iter().fold(0.0, f64::max);
-            self.orthogonalise(&mut w);
+            b = Block::new(self.m, self.rng.block(n, missing));
+            reference = b.max_m_norm();
+            self.orthogonalise(&mut b);
         }
     }
 
-    /// M-orthonormalise the columns of `w` (M-orthogonal to the basis) among themselves,
+    /// M-orthonormalise the block (M-orthogonal to the basis) among itself,
     /// rank-revealing: with `G = wᵀ M w = Q D Qᵀ`, `w Q D^(-1/2)` over the directions whose
     /// M-norm exceeds 10⁻¹⁰ `reference` (the others are dropped). Done twice: the first
     /// pass loses orthogonality like ε·cond(w)², and its cancellation may disturb the
     /// orthogonality to the basis, so a Gram-Schmidt pass against the basis follows it;
     /// the second pass, on a nearly orthonormal block, changes it only at that level.
-    fn orthonormalise(&self, mut w: DMatrix<f64>, reference: f64) -> DMatrix<f64> {
+    fn orthonormalise(&self, mut b: Block, reference: f64) -> Block {
         let mut threshold = (1e-10 * reference).powi(2);
         for pass in 0..2 {
-            if w.ncols() == 0 {
+            if b.ncols() == 0 {
                 break;
             }
-            let g = linalg::mul_tn(&w, &linalg::sparse_times(self.m, &w));
+            let g = linalg::mul_tn(&b.w, &b.mw);
             let eig = nalgebra::SymmetricEigen::new((&g + g.transpose()) * 0.5);
             let kept: Vec<usize> = (0..g.nrows()).filter(|&i| eig.eigenvalues[i] > threshold).collect();
-            let basis = DMatrix::from_fn(g.nrows(), kept.len(), |r, c| {
+            let s = DMatrix::from_fn(g.nrows(), kept.len(), |r, c| {
                 eig.eigenvectors[(r, kept[c])] / eig.eigenvalues[kept[c]].sqrt()
             });
-            w = linalg::mul(&w, &basis);
+            b = b.times(&s);
             if pass == 0 {
-                self.gram_schmidt(&mut w);
+                self.gram_schmidt(&mut b);
             }
             // Second pass: w is now nearly orthonormal; drop only what collapsed.
             threshold = 1e-20;
         }
-        w
+        b
     }
 }
 
@@ -392,10 +464,9 @@ fn basis_view(v: &DMatrix<f64>, from: usize, to: usize) -> faer::MatRef<'_, f64>
 
 /// Ritz pairs checked against the true residual.
 struct Check {
-    /// n × count Ritz vectors, K and M times them, Rayleigh quotients.
+    /// n × count Ritz vectors and K times them.
     y: DMatrix<f64>,
     ky: DMatrix<f64>,
-    my: DMatrix<f64>,
     /// Lowest pairs (in ascending order) that passed, consecutively from the lowest.
     converged: usize,
     worst: f64,
@@ -408,13 +479,16 @@ fn block_lanczos(
     m: &Sparse,
     count: usize,
     opts: &EigenOptions,
+    progress: &mut dyn FnMut(EigenProgress),
 ) -> Result<Eigenpairs, EigenError> {
     let n = k.nrows();
     // M > 0 is what makes the M-inner product (and the answer) meaningful; with K − σM
     // positive definite an indefinite M still gives a definite pencil whose iteration
     // may run without visible trouble, so it is proven here by a Cholesky of M (about the
-    // cost of the factorisation of K − σM, once).
-    Cholesky::new(m).map_err(|e| EigenError::MassNotPositiveDefinite(e.to_string()))?;
+    // cost of the factorisation of K − σM, once) unless the caller knows it.
+    if opts.check_mass {
+        Cholesky::new(m).map_err(|e| EigenError::MassNotPositiveDefinite(e.to_string()))?;
+    }
     let sigma = opts.shift;
     let p = opts.block_size.unwrap_or((count + 8).min(2 * count)).clamp(1, n);
     let capacity = (count + 6 * p).min(n);
@@ -428,6 +502,7 @@ fn block_lanczos(
     let mut basis = Basis {
         m,
         v: DMatrix::zeros(n, capacity),
+        mv: DMatrix::zeros(n, capacity),
         t: DMatrix::zeros(capacity, capacity),
         len: 0,
         expanded: 0,
@@ -437,7 +512,8 @@ fn block_lanczos(
     // (which the residual test amplifies by up to ‖K‖/λ) before they enter the basis.
     let mut start = linalg::sparse_times(m, &basis.rng.block(n, p));
     factor.solve_in_place(&mut start);
-    let reference = column_m_norms(m, &start).into_iter().fold(0.0, f64::max);
+    let start = Block::new(m, start);
+    let reference = start.max_m_norm();
     basis.append(start, reference);
 
     let mut last: Option<Check> = None;
@@ -450,11 +526,11 @@ fn block_lanczos(
             // Rayleigh-Ritz result cannot improve.
             break;
         }
-        // Expand the frontier block F: W = Op F = (K − σM)⁻¹ M F.
-        let f = columns(&basis.v, e, l);
-        let mut w = linalg::sparse_times(m, &f);
+        // Expand the frontier block F: W = Op F = (K − σM)⁻¹ (M F), M F being stored.
+        let mut w = columns(&basis.mv, e, l);
         factor.solve_in_place(&mut w);
-        let reference = column_m_norms(m, &w).into_iter().fold(0.0, f64::max);
+        let mut w = Block::new(m, w);
+        let reference = w.max_m_norm();
         let c = basis.orthogonalise(&mut w);
         // T[0..l, F] = Vᵀ M Op F; by the M-symmetry of Op, T[F, 0..e] is its transpose
         // and the F×F block is symmetrised.
@@ -471,6 +547,7 @@ fn block_lanczos(
         basis.append(w, reference);
 
         if basis.expanded < count {
+            progress(EigenProgress { iteration: iterations, converged: 0, requested: count });
             continue;
         }
         // Rayleigh-Ritz on the expanded space; the largest ν are the wanted pairs.
@@ -479,9 +556,10 @@ fn block_lanczos(
         let mut order: Vec<usize> = (0..ne).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
         let s_wanted = DMatrix::from_fn(ne, count, |r, c| eig.eigenvectors[(r, order[c])]);
-        let check = check_ritz(&basis, &s_wanted, k, m, sigma, opts.tol, k_norm, m_norm_1);
+        let check = check_ritz(&basis, &s_wanted, k, sigma, opts.tol, k_norm, m_norm_1);
+        progress(EigenProgress { iteration: iterations, converged: check.converged, requested: count });
         if check.converged == count {
-            return finish(check, count);
+            return finish(check, m, count);
         }
         last = Some(check);
 
@@ -489,12 +567,15 @@ fn block_lanczos(
         let frontier = basis.len - basis.expanded;
         if basis.len + frontier > basis.capacity() && ne > keep {
             let s_keep = DMatrix::from_fn(ne, keep, |r, c| eig.eigenvectors[(r, order[c])]);
-            let y = mul_basis(&basis.v, ne, &s_keep);
             let nrows = basis.v.nrows();
-            let data = basis.v.as_mut_slice();
-            // Move the frontier down to follow the kept Ritz vectors, then store them.
-            data.copy_within(ne * nrows..(ne + frontier) * nrows, keep * nrows);
-            data[..keep * nrows].copy_from_slice(y.as_slice());
+            // Move the frontier down to follow the kept Ritz vectors, then store them
+            // (likewise for M V).
+            let (y, my) = (mul_basis(&basis.v, ne, &s_keep), mul_basis(&basis.mv, ne, &s_keep));
+            for (store, y) in [(&mut basis.v, y), (&mut basis.mv, my)] {
+                let data = store.as_mut_slice();
+                data.copy_within(ne * nrows..(ne + frontier) * nrows, keep * nrows);
+                data[..keep * nrows].copy_from_slice(y.as_slice());
+            }
             basis.t.fill(0.0);
             for (c, &i) in order.iter().take(keep).enumerate() {
                 basis.t[(c, c)] = eig.eigenvalues[i];
@@ -513,12 +594,6 @@ fn block_lanczos(
     })
 }
 
-/// M-norms of the columns of `w`.
-fn column_m_norms(m: &Sparse, w: &DMatrix<f64>) -> Vec<f64> {
-    let mw = linalg::sparse_times(m, w);
-    (0..w.ncols()).map(|j| w.column(j).dot(&mw.column(j)).abs().sqrt()).collect()
-}
-
 /// `V[:, 0..cols] · s`.
 fn mul_basis(v: &DMatrix<f64>, cols: usize, s: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(v.nrows(), s.ncols());
@@ -534,20 +609,20 @@ fn mul_basis(v: &DMatrix<f64>, cols: usize, s: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// Form the wanted Ritz vectors and test each against the true residual (module docs).
-#[allow(clippy::too_many_arguments)]
+/// `M y` comes from the stored `M V` (equal to the sparse product up to rounding, far
+/// below the tolerance); `K y` is a sparse product.
 fn check_ritz(
     basis: &Basis,
     s: &DMatrix<f64>,
     k: &Sparse,
-    m: &Sparse,
     sigma: f64,
     tol: f64,
     k_norm: f64,
     m_norm: f64,
 ) -> Check {
     let y = mul_basis(&basis.v, basis.expanded, s);
+    let my = mul_basis(&basis.mv, basis.expanded, s);
     let ky = linalg::sparse_times(k, &y);
-    let my = linalg::sparse_times(m, &y);
     let mut passed: Vec<(f64, bool, f64)> = (0..y.ncols())
         .map(|j| {
             let (yj, kyj, myj) = (y.column(j), ky.column(j), my.column(j));
@@ -561,14 +636,16 @@ fn check_ritz(
     passed.sort_by(|a, b| a.0.total_cmp(&b.0));
     let converged = passed.iter().take_while(|c| c.1).count();
     let worst = passed.iter().filter(|c| !c.1).map(|c| c.2).fold(0.0, f64::max);
-    Check { y, ky, my, converged, worst }
+    Check { y, ky, converged, worst }
 }
 
 /// Final Rayleigh-Ritz on the converged Ritz vectors: rotates within clusters of
-/// (nearly) equal eigenvalues and makes the vectors exactly M-orthonormal.
-fn finish(check: Check, count: usize) -> Result<Eigenpairs, EigenError> {
+/// (nearly) equal eigenvalues and makes the vectors exactly M-orthonormal (with `M y`
+/// recomputed by the sparse product, so no rounding drift of the stored `M V` enters).
+fn finish(check: Check, m: &Sparse, count: usize) -> Result<Eigenpairs, EigenError> {
+    let my = linalg::sparse_times(m, &check.y);
     let a = linalg::mul_tn(&check.y, &check.ky);
-    let b = linalg::mul_tn(&check.y, &check.my);
+    let b = linalg::mul_tn(&check.y, &my);
     let (values, z) = dense_pencil(&a, &b, count)?;
     Ok(Eigenpairs { values, vectors: linalg::mul(&check.y, &z) })
 }

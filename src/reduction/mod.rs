@@ -14,7 +14,7 @@ pub mod file;
 pub mod invariants;
 pub mod linalg;
 
-pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce};
+pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce, reduce_with_progress};
 
 use crate::scene::{Effects, Material};
 use nalgebra::{DMatrix, DVector};

@@ -1,6 +1,7 @@
 //! What the subcommands share: reading the scene, the output folder, progress bars.
 
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use thermoflex::scene::{self, Scene};
 
@@ -26,7 +27,7 @@ pub fn out_dir(given: Option<&Path>, scene: &Scene) -> Result<PathBuf, String> {
 
 /// A progress bar of `len` steps (hidden when stderr is not a terminal).
 pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len);
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(len) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
             .expect("valid template")
@@ -34,4 +35,42 @@ pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
     );
     bar.set_prefix(what.to_string());
     bar
+}
+
+/// Progress of a job made of named stages, some of which report a fraction (e.g. the
+/// eigensolver's converged pairs): `[stage k/n] label` and, inside a stage that reports
+/// one, a bar of its fraction. Hidden when stderr is not a terminal.
+pub struct StageBar {
+    bar: ProgressBar,
+    stages: usize,
+}
+
+impl StageBar {
+    pub fn new(stages: usize, what: &str) -> StageBar {
+        let bar = progress_bar(1, what);
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>10} {msg} [{bar:30}] {pos}/{len} ({elapsed})")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        StageBar { bar, stages }
+    }
+
+    /// Stage `index` (0-based) named `label` has started; its fraction is unknown.
+    pub fn stage(&self, index: usize, label: &str) {
+        self.bar.set_message(format!("[{}/{}] {label}", index + 1, self.stages));
+        self.bar.set_length(1);
+        self.bar.set_position(0);
+    }
+
+    /// Inside the current stage: `done` of `total`, with a note (e.g. the iteration).
+    pub fn fraction(&self, index: usize, label: &str, done: u64, total: u64, note: &str) {
+        self.bar.set_message(format!("[{}/{}] {label} {note}", index + 1, self.stages));
+        self.bar.set_length(total.max(1));
+        self.bar.set_position(done.min(total));
+    }
+
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }
