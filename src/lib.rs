@@ -19,6 +19,7 @@
 //! | solver | [`solver`] | time integrators |
 //! | FMI | [`fmi`] | FMI 2 / FMI 3 C ABI over a model core, model description, FMU packaging |
 //! | output | [`output`] | CSV, VTK, plots |
+//! | study | [`study`] | what accuracy costs in time: work-precision sweep, effects' price list |
 //!
 //! See `docs/theory.md` for the equations, with the same symbols as the code.
 
@@ -30,3 +31,4 @@ pub mod mechanism;
 pub mod solver;
 pub mod fmi;
 pub mod output;
+pub mod study;

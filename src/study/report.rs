@@ -1,0 +1,201 @@
+//! The study's outputs: `study.csv` (one row per run), `study.md` (the table and the
+//! cheapest run within each error budget), and `study.png` / `study.svg` (error against CPU
+//! time, log-log, Pareto front marked).
+
+use super::{ERROR_QUANTITIES, RunErrors, RunResult, Study, StudyError};
+use crate::output::plot::{loglog_plot, pareto_front};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The CSV header, in column order.
+pub fn csv_columns() -> Vec<String> {
+    let mut c: Vec<String> = [
+        "path",
+        "structural_modes",
+        "thermal_modes",
+        "thermal_constraint_modes",
+        "thermally_induced_modes",
+        "step",
+        "n_states",
+        "cpu_seconds",
+        "reduction_cpu_seconds",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    c.extend(ERROR_QUANTITIES.iter().map(|q| format!("err_{q}")));
+    c.push("err_temperature_field_vs_fe".into());
+    c.push("err_thermal_deformation_vs_fe".into());
+    c
+}
+
+fn csv_row(r: &RunResult, e: &RunErrors) -> String {
+    let b = &r.settings.basis;
+    let mut s = format!(
+        "monolithic,{},{},{},{},{:e},{},{:.6},{:.6}",
+        b.structural_modes,
+        b.thermal_modes,
+        b.thermal_constraint_modes as u8,
+        b.thermally_induced_modes as u8,
+        r.settings.step,
+        r.n_states,
+        r.cpu_seconds,
+        r.reduction_seconds
+    );
+    for v in e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]) {
+        let _ = write!(s, ",{v:.6e}");
+    }
+    s
+}
+
+/// Write `study.csv`, `study.md`, `study.png` and `study.svg` into `dir`.
+pub fn write(study: &Study, dir: &Path, command: &str) -> Result<(), StudyError> {
+    let io = |e: std::io::Error, p: &Path| StudyError::Output(format!("{}: {e}", p.display()));
+    let mut csv = csv_columns().join(",");
+    csv.push('\n');
+    for (r, e) in study.runs.iter().zip(&study.errors) {
+        csv.push_str(&csv_row(r, e));
+        csv.push('\n');
+    }
+    let p = dir.join("study.csv");
+    std::fs::write(&p, csv).map_err(|e| io(e, &p))?;
+    let p = dir.join("study.md");
+    std::fs::write(&p, markdown(study, command)).map_err(|e| io(e, &p))?;
+    for ext in ["png", "svg"] {
+        let p = dir.join(format!("study.{ext}"));
+        plot(study, &p).map_err(|e| StudyError::Output(format!("{}: {e}", p.display())))?;
+    }
+    Ok(())
+}
+
+/// The worst of a run's errors on the dynamic quantities (the figure of merit plotted).
+pub fn worst_error(e: &RunErrors) -> f64 {
+    e.quantities.iter().copied().fold(0.0, f64::max)
+}
+
+fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for (qi, q) in ERROR_QUANTITIES.iter().enumerate() {
+        if qi == 3 || qi == 4 {
+            continue; // temperatures: shown through the field error below
+        }
+        let pts = study
+            .runs
+            .iter()
+            .zip(&study.errors)
+            .skip(1)
+            .map(|(r, e)| (r.cpu_seconds, e.quantities[qi]))
+            .collect();
+        series.push((q.to_string(), pts));
+    }
+    let pts = study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, e.temperature_field_vs_fe)).collect();
+    series.push(("temperature field vs FE".into(), pts));
+    let worst = study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, worst_error(e))).collect();
+    series.push(("worst of the quantities (Pareto)".into(), worst));
+    // The Pareto front is marked over all plotted points; plot the worst-error series last
+    // alone for the front: the helper marks the front over every point given.
+    let refs: Vec<(&str, &[(f64, f64)])> = series.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
+    loglog_plot(
+        path,
+        &format!("{}: error against CPU time (monolithic)", study.scene),
+        "CPU time of the run, s",
+        "max-norm error / range",
+        &refs,
+        true,
+    )
+}
+
+fn fmt_e(v: f64) -> String {
+    if v.is_nan() { "–".into() } else { format!("{v:.1e}") }
+}
+
+fn settings_label(r: &RunResult) -> String {
+    let b = &r.settings.basis;
+    format!(
+        "{} / {} / {} / {} / {:.1e}",
+        b.structural_modes,
+        b.thermal_modes,
+        if b.thermal_constraint_modes { "on" } else { "off" },
+        if b.thermally_induced_modes { "on" } else { "off" },
+        r.settings.step
+    )
+}
+
+/// The Markdown report: the table, the Pareto runs, and the cheapest run per error budget.
+pub fn markdown(study: &Study, command: &str) -> String {
+    let mut s = String::new();
+    let o = &study.options;
+    let _ = writeln!(s, "### Study of `{}`\n", study.scene);
+    let _ = writeln!(s, "Made by `{command}`. End time {} s, sampled every {:.1e} s; {} runs on {} threads.", o.end_time, o.interval, study.runs.len(), o.threads);
+    let _ = writeln!(
+        s,
+        "Reference run: the first row (richest basis, finest step). Errors are max-norm over the run, relative to the quantity's range in the reference; \"vs FE\" columns compare with the full-order FE model (Crank–Nicolson, {:.1} s CPU). CPU time is the thread CPU time of the online run; the reduction is offline and listed apart.",
+        study.full_order_seconds
+    );
+    if let Some(why) = &study.fmu_skipped {
+        let _ = writeln!(s, "\nFMU path (fmpy CVode): skipped — {why}.");
+    }
+    let _ = writeln!(s, "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for (r, e) in study.runs.iter().zip(&study.errors) {
+        let q = &e.quantities;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
+            settings_label(r),
+            r.n_states,
+            r.cpu_seconds,
+            r.reduction_seconds,
+            fmt_e(q[0]),
+            fmt_e(q[1]),
+            fmt_e(q[2]),
+            fmt_e(q[3]),
+            fmt_e(q[4]),
+            fmt_e(e.temperature_field_vs_fe),
+            fmt_e(e.thermal_deformation_vs_fe)
+        );
+    }
+    let reference_cpu = study.runs.first().map(|r| r.cpu_seconds).unwrap_or(f64::NAN);
+    let pts: Vec<(f64, f64)> =
+        study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, worst_error(e))).collect();
+    let front = pareto_front(&pts);
+    let _ = writeln!(s, "\nPareto front (worst error over the five quantities against CPU time):\n");
+    for &i in &front {
+        let r = &study.runs[i + 1];
+        let _ = writeln!(s, "- {} — worst error {}, {:.3} s CPU", settings_label(r), fmt_e(pts[i].1), r.cpu_seconds);
+    }
+    let _ = writeln!(s, "\nWhat to pick (cheapest run whose error is within the budget; settings n_f modes / n_T modes / tcm / tim / h):\n");
+    let _ = writeln!(s, "| budget | on | pick | error | CPU s | speed-up vs reference |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for budget in [0.1, 0.01, 0.001] {
+        for (qi, q) in ERROR_QUANTITIES.iter().enumerate() {
+            if qi != 0 && qi != 1 && qi != 2 && qi != 3 {
+                continue;
+            }
+            let best = study
+                .runs
+                .iter()
+                .zip(&study.errors)
+                .skip(1)
+                .filter(|(_, e)| e.quantities[qi] <= budget)
+                .min_by(|a, b| a.0.cpu_seconds.total_cmp(&b.0.cpu_seconds));
+            match best {
+                Some((r, e)) => {
+                    let _ = writeln!(
+                        s,
+                        "| {} % | {q} | {} | {} | {:.3} | {:.1}× |",
+                        budget * 100.0,
+                        settings_label(r),
+                        fmt_e(e.quantities[qi]),
+                        r.cpu_seconds,
+                        reference_cpu / r.cpu_seconds
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "| {} % | {q} | none but the reference | | | |", budget * 100.0);
+                }
+            }
+        }
+    }
+    s
+}
