@@ -94,6 +94,9 @@ pub struct RunResult {
     /// Reduced static thermal deformation for `final_p_t`, interfaces fixed (3N; empty
     /// without heat conduction).
     pub static_deformation: DVector<f64>,
+    /// Why the run failed (the solver diverged, say): such a run has no samples and
+    /// infinite errors, and stays in the table as a finding.
+    pub failure: Option<String>,
 }
 
 /// A run's errors.
@@ -284,6 +287,7 @@ pub fn run_monolithic(
         temperatures,
         final_p_t,
         static_deformation,
+        failure: None,
     })
 }
 
@@ -310,9 +314,10 @@ pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) 
         err[1] = err[1].max(((da[0] - db[0]).powi(2) + (da[1] - db[1]).powi(2)).sqrt());
         defl_ref_max = defl_ref_max.max((db[0] * db[0] + db[1] * db[1]).sqrt());
     }
-    // A run that ends early (or has too few samples) is not comparable.
-    if run.samples.len() != reference.samples.len() {
-        err = [f64::NAN; 5];
+    // A run that failed (or has other sample times) is not comparable.
+    if run.failure.is_some() || run.samples.len() != reference.samples.len() {
+        let inf = [f64::INFINITY; 5];
+        return RunErrors { quantities: inf, temperature_field_vs_fe: f64::INFINITY, thermal_deformation_vs_fe: f64::INFINITY };
     }
     let mut quantities = [0.0; 5];
     for i in 0..5 {
@@ -406,7 +411,12 @@ pub fn run(
                     let outcome = reduce_basis(scene, base_dir, &basis).and_then(|(rb, red_s)| {
                         let mut out = Vec::new();
                         for &h in steps {
-                            let mut r = run_monolithic(scene, &rb, RunSettings { basis, step: h }, options.end_time, options.interval)?;
+                            let settings = RunSettings { basis, step: h };
+                            let mut r = match run_monolithic(scene, &rb, settings, options.end_time, options.interval) {
+                                Ok(r) => r,
+                                Err(StudyError::Run { source, .. }) => failed_run(settings, &rb, source.to_string()),
+                                Err(e) => return Err(e),
+                            };
                             r.reduction_seconds = red_s;
                             let d = done.fetch_add(1, Ordering::SeqCst) + 1;
                             progress(d, total, &format!("{basis} h={h:.2e}"));
@@ -446,6 +456,9 @@ pub fn run(
         .iter()
         .find(|r| r.settings.basis == options.bases[0] && r.settings.step == h_ref)
         .ok_or_else(|| StudyError::Setup("the reference run is missing".into()))?;
+    if let Some(why) = &reference.failure {
+        return Err(StudyError::Setup(format!("the reference run failed: {why}")));
+    }
     let errors = runs.iter().map(|r| errors(r, reference, full.as_ref())).collect();
     Ok(Study {
         scene: scene.name.clone(),
@@ -455,6 +468,21 @@ pub fn run(
         full_order_seconds,
         fmu_skipped: Some(fmu_skip_reason()),
     })
+}
+
+/// The row of a run that did not complete.
+fn failed_run(settings: RunSettings, rb: &ReducedBody, why: String) -> RunResult {
+    RunResult {
+        settings,
+        n_states: n_states(rb),
+        cpu_seconds: f64::NAN,
+        reduction_seconds: 0.0,
+        samples: Vec::new(),
+        temperatures: Vec::new(),
+        final_p_t: Vec::new(),
+        static_deformation: DVector::zeros(0),
+        failure: Some(why),
+    }
 }
 
 fn sorted_fine_first(steps: &[f64]) -> Vec<f64> {

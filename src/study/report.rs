@@ -106,7 +106,13 @@ fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
 }
 
 fn fmt_e(v: f64) -> String {
-    if v.is_nan() { "–".into() } else { format!("{v:.1e}") }
+    if v.is_nan() {
+        "–".into()
+    } else if v.is_infinite() {
+        "failed".into()
+    } else {
+        format!("{v:.1e}")
+    }
 }
 
 fn settings_label(r: &RunResult) -> String {

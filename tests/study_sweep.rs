@@ -1,0 +1,105 @@
+//! The study on the small scene (scenes/study_small.toml), quick sweep: the reference has
+//! zero error against itself, errors fall as the basis grows and the step shrinks, dropping
+//! the thermally induced modes raises the static thermal-deformation error against the full
+//! FE model, and the quick study writes its outputs. The quick study runs once and is shared.
+
+use std::path::Path;
+use std::sync::OnceLock;
+use thermoflex::study::{self, Basis, Study};
+
+fn quick() -> &'static Study {
+    static S: OnceLock<Study> = OnceLock::new();
+    S.get_or_init(|| {
+        let scene = thermoflex::scene::load(Path::new("scenes/study_small.toml")).expect("scene loads");
+        let options = study::sweep(&scene, true);
+        study::run(&scene, Path::new("scenes"), &options, &|_, _, _| {}).expect("quick study runs")
+    })
+}
+
+fn find(s: &Study, b: Basis, h: f64) -> usize {
+    s.runs
+        .iter()
+        .position(|r| r.settings.basis == b && (r.settings.step - h).abs() < 1e-12)
+        .unwrap_or_else(|| panic!("no run {b} h={h}"))
+}
+
+#[test]
+fn reference_against_itself_is_zero() {
+    let s = quick();
+    let r = &s.runs[0];
+    let e = study::errors(r, r, None);
+    // Exactly zero: the same samples subtracted.
+    assert_eq!(e.quantities, [0.0; 5]);
+    assert_eq!(s.errors[0].quantities, [0.0; 5]);
+}
+
+#[test]
+fn errors_fall_as_the_basis_grows() {
+    let s = quick();
+    let reference = s.options.bases[0];
+    let h = s.options.steps.iter().copied().fold(f64::INFINITY, f64::min);
+    // Structural modes: mid-span deflection error (index 1) falls from 0 to 4 modes by a
+    // factor of at least 3 (measured ~30 on this scene).
+    let e0 = s.errors[find(s, Basis { structural_modes: 0, ..reference }, h)].quantities[1];
+    let e4 = s.errors[find(s, Basis { structural_modes: 4, ..reference }, h)].quantities[1];
+    println!("deflection error: 0 modes {e0:.3e}, 4 modes {e4:.3e}");
+    assert!(e4 * 3.0 < e0, "deflection error 0 modes {e0}, 4 modes {e4}");
+    // Thermal modes: mean-temperature error (index 4) falls monotonically 0 → 2 → 4.
+    let t: Vec<f64> = [0, 2, 4]
+        .iter()
+        .map(|&n| s.errors[find(s, Basis { thermal_modes: n, ..reference }, h)].quantities[4])
+        .collect();
+    println!("T_mean error over 0, 2, 4 thermal modes: {t:?}");
+    assert!(t[0] > t[1] && t[1] > t[2], "{t:?}");
+    // The temperature field against the full FE model improves with thermal modes too.
+    let f: Vec<f64> = [0, 2, 4]
+        .iter()
+        .map(|&n| s.errors[find(s, Basis { thermal_modes: n, ..reference }, h)].temperature_field_vs_fe)
+        .collect();
+    println!("T field vs FE over 0, 2, 4 thermal modes: {f:?}");
+    assert!(f[0] > f[2], "{f:?}");
+}
+
+#[test]
+fn errors_fall_as_the_step_shrinks() {
+    let s = quick();
+    let reference = s.options.bases[0];
+    let mut steps = s.options.steps.clone();
+    steps.sort_by(f64::total_cmp);
+    // Runs on the reference basis at the larger steps: the slider-position error falls
+    // as h shrinks (the finest is the reference itself, error 0).
+    let e: Vec<f64> = steps[1..].iter().map(|&h| s.errors[find(s, reference, h)].quantities[0]).collect();
+    println!("slider error at steps {:?}: {e:?}", &steps[1..]);
+    assert!(e.iter().all(|x| x.is_finite()), "a step run failed: {e:?}");
+    assert!(e[0] < e[e.len() - 1], "{e:?}");
+}
+
+#[test]
+fn dropping_thermally_induced_modes_raises_thermal_deformation_error() {
+    let s = quick();
+    let reference = s.options.bases[0];
+    let h = s.options.steps.iter().copied().fold(f64::INFINITY, f64::min);
+    let with = s.errors[find(s, reference, h)].thermal_deformation_vs_fe;
+    let without = s.errors[find(s, Basis { thermally_induced_modes: false, ..reference }, h)].thermal_deformation_vs_fe;
+    println!("static thermal deformation vs FE: with TIM {with:.3e}, without {without:.3e}");
+    // With the thermally induced modes the static thermal deformation is exact for fields
+    // in the thermal basis; the remaining error is the thermal basis's. Without them the
+    // structural modes must represent it: at least 3× worse (a minimum factor the issue
+    // asks for; measured factor is printed).
+    assert!(without > 3.0 * with, "with {with}, without {without}");
+}
+
+#[test]
+fn quick_study_writes_its_outputs() {
+    let s = quick();
+    let dir = std::env::temp_dir().join(format!("thermoflex_study_test_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    study::report::write(s, &dir, "thermoflex study scenes/study_small.toml --quick").unwrap();
+    let csv = std::fs::read_to_string(dir.join("study.csv")).unwrap();
+    assert_eq!(csv.lines().count(), s.runs.len() + 1, "header plus one row per run");
+    assert_eq!(csv.lines().next().unwrap().split(',').count(), study::report::csv_columns().len());
+    for f in ["study.md", "study.png", "study.svg"] {
+        assert!(std::fs::metadata(dir.join(f)).map(|m| m.len() > 0).unwrap_or(false), "{f} missing");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
