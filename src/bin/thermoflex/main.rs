@@ -5,6 +5,7 @@
 //! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
 //! * `thermoflex check [SCENE] [--out DIR]` — the rod FMU in an external crank-slider loop
 //!   against the monolithic solver; exits non-zero when they disagree.
+//! * `thermoflex study [SCENE] [--out DIR] [--quick]` — what accuracy costs in time.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
@@ -14,6 +15,7 @@ mod common;
 mod fmu;
 mod reduce;
 mod simulate;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +37,8 @@ enum Command {
     Fmu(fmu::Args),
     /// Run the scene's FMU in an external crank-slider loop and compare with the monolithic solver.
     Check(check::Args),
+    /// What accuracy costs in time: sweep basis and step, errors against a reference and the full FE model.
+    Study(study::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +52,7 @@ fn main() -> ExitCode {
             Ok(false) => return ExitCode::from(2),
             Err(e) => Err(e),
         },
+        Command::Study(args) => study::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
