@@ -1,0 +1,69 @@
+//! Performance of the monolithic slider-crank with the real reduced connecting rod: wall
+//! time per generalized-α step (and so per simulated second) for scene (a) (the heated rod,
+//! scenes/slider_crank_heated.toml) and scene (c) (the elastic rod,
+//! scenes/slider_crank_elastic.toml) with their default mode counts and h = 1e-4 s, the
+//! same with 14 structural modes (the Exudyn comparison of benches/exudyn), and one
+//! derivative evaluation of the flexible body (mass matrix + forces, `evaluate_into`).
+//!
+//! `cargo bench --bench mech_rod`; the figures go to docs/performance.md.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::path::Path;
+use thermoflex::body::Body;
+use thermoflex::mechanism::ROD;
+use thermoflex::mechanism::monolithic;
+use thermoflex::reduction;
+use thermoflex::scene::{self, Scene};
+
+fn load(name: &str) -> (Scene, std::path::PathBuf) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    (scene::load(&dir.join(format!("{name}.toml"))).expect("scene"), dir)
+}
+
+fn bench_scene(c: &mut Criterion, label: &str, scene: &Scene, dir: &Path) {
+    let (rb, _) = reduction::reduce(scene, dir, &mut |_| {}).expect("reduce");
+    let model = monolithic::build(scene, &rb).expect("model");
+    let mut s = monolithic::solver(scene, &model).expect("solver");
+    // Past the start-up transient, then steady stepping.
+    for _ in 0..200 {
+        s.step().expect("step");
+    }
+    let h = scene.solver.step;
+    let name = format!("{label}: step (h = {h:e} s, n_f = {}, n_t = {})", rb.n_f, rb.n_t);
+    c.bench_function(&name, |b| b.iter(|| s.step().expect("step")));
+    let st = s.stats();
+    eprintln!(
+        "{name}: Newton {:.2} it/step, {:.4} factorisations/step",
+        st.iterations as f64 / st.steps as f64,
+        st.jacobian_updates as f64 / st.steps as f64
+    );
+
+    // One derivative evaluation of the rod at the current state.
+    let rod = &model.rod;
+    let cfg = s.config(ROD);
+    let g = Vector3::zeros();
+    let mut ws = rod.workspace();
+    let nv = rod.n_vel();
+    let (mut m, mut f) = (DMatrix::zeros(nv, nv), DVector::zeros(nv));
+    c.bench_function(&format!("{label}: rod mass matrix + forces (n_vel = {nv})"), |b| {
+        b.iter(|| rod.evaluate_into(&cfg, &g, &mut ws, &mut m, &mut f))
+    });
+}
+
+fn benches(c: &mut Criterion) {
+    let (heated, dir) = load("slider_crank_heated");
+    bench_scene(c, "(a) heated", &heated, &dir);
+    let (elastic, dir) = load("slider_crank_elastic");
+    bench_scene(c, "(c) elastic", &elastic, &dir);
+    let mut elastic14 = elastic.clone();
+    elastic14.reduction.structural_modes = 14;
+    bench_scene(c, "(c) elastic, 14 modes", &elastic14, &dir);
+}
+
+criterion_group! {
+    name = mech_rod;
+    config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3)).warm_up_time(std::time::Duration::from_millis(500));
+    targets = benches
+}
+criterion_main!(mech_rod);

@@ -1,0 +1,266 @@
+//! Hard cases of the monolithic slider-crank with the real reduced connecting rod
+//! (DESIGN section 10, issue 3): energy balance of the elastic rod, crank speed near the
+//! first bending resonance, a fine mesh with high modes and a large step, a thermal shock,
+//! passage through the extreme slider positions, and a long run of 1,000 revolutions.
+//!
+//! Each case starts from a scene file in scenes/ and changes only what the case is about
+//! (speed, mesh, modes, step, signal), so the rod is the one users run.
+
+mod mech_rod_common;
+use mech_rod_common::*;
+use std::f64::consts::PI;
+use thermoflex::mechanism::monolithic::{self, SceneModel};
+use thermoflex::mechanism::{ROD, SLIDER};
+use thermoflex::reduction::ReducedBody;
+use thermoflex::scene::{MechanismSpec, MeshSource, PatchLoad, Scene, Signal};
+use thermoflex::solver::GeneralizedAlpha;
+
+fn set_speed(scene: &mut Scene, omega: f64) {
+    let Some(MechanismSpec::SliderCrank { crank_speed, .. }) = scene.mechanism.as_mut() else { unreachable!() };
+    *crank_speed = omega;
+}
+
+fn set_axial_divisions(scene: &mut Scene, n: usize) {
+    let MeshSource::RoundBar { axial_divisions, .. } = &mut scene.body.mesh else { unreachable!() };
+    *axial_divisions = n;
+}
+
+/// Largest |Φ| (position constraints) and ||θ| − 1| over the bodies at the current state.
+fn drift(s: &GeneralizedAlpha) -> (f64, f64) {
+    let (phi, _) = s.constraint_residuals();
+    let unit = s.poses().iter().map(|p| (p.rot.as_ref().norm() - 1.0).abs()).fold(0.0, f64::max);
+    (phi.amax(), unit)
+}
+
+/// Kinetic plus elastic (strain and thermal-stress) energy of the mechanism, J.
+fn mechanical_energy(model: &SceneModel, s: &GeneralizedAlpha) -> f64 {
+    s.energy() + model.rod.potential_energy(&s.config(ROD))
+}
+
+/// Power of the constraint forces −Jᵀλ on the system: −λᵀ J v = λᵀ Φ_t (only the driver
+/// is rheonomic), W.
+fn constraint_power(model: &SceneModel, s: &GeneralizedAlpha) -> f64 {
+    let ev = model.mechanism.constraints(s.time(), s.poses(), s.velocities(), s.thermal_outputs());
+    s.multipliers().dot(&ev.phi_t)
+}
+
+/// Run `n` steps, checking at every step that all sampled quantities are finite; returns
+/// the samples.
+fn run(model: &SceneModel, s: &mut GeneralizedAlpha, n: usize) -> Vec<[f64; 8]> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        s.step().unwrap_or_else(|e| panic!("step {i}: {e}"));
+        let q = monolithic::sample(model, s);
+        assert!(finite(&q), "non-finite sample at step {i}: {q:?}");
+        out.push(q);
+    }
+    out
+}
+
+fn rod_length(rb: &ReducedBody) -> f64 {
+    let (a, b) = (rb.interfaces[0].position, rb.interfaces[1].position);
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+}
+
+#[test]
+fn elastic_rod_energy_balance_driver_work() {
+    // Elastic rod without structural damping, ρ∞ = 1 (no numerical dissipation): the
+    // driver's work must equal the change of kinetic plus strain energy.
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let period = 2.0 * PI / model.crank_speed;
+    let n_rev = 200;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, 1.0, Default::default()).unwrap();
+    let e0 = mechanical_energy(&model, &s);
+    let (mut work, mut p_prev) = (0.0, constraint_power(&model, &s));
+    let (mut worst, mut w_scale, mut e_scale) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..2 * n_rev {
+        s.step().unwrap();
+        let p = constraint_power(&model, &s);
+        work += 0.5 * s.step_size() * (p + p_prev);
+        p_prev = p;
+        let de = mechanical_energy(&model, &s) - e0;
+        worst = worst.max((de - work).abs());
+        w_scale = w_scale.max(work.abs());
+        e_scale = e_scale.max(de.abs());
+    }
+    eprintln!("energy balance over 2 rev: max |ΔE − W| = {worst:e} J, max |W| = {w_scale:e} J, max |ΔE| = {e_scale:e} J");
+    // The kinetic energy swings by ~0.1 J per half revolution; the balance is closed to the
+    // O(h²) error of the trapezoidal work integral and of the scheme (Ω h = 0.031 rad:
+    // ~1e-3 relative) — bound 1 % of the energy swing.
+    assert!(e_scale > 1e-2, "the test must exchange energy ({e_scale:e} J)");
+    assert!(worst < 1e-2 * w_scale, "energy balance error {worst:e} J vs {w_scale:e} J");
+}
+
+#[test]
+fn crank_speed_near_first_bending_resonance_stays_stable() {
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 15);
+    let rb0 = reduce(&scene);
+    // The first fixed-interface (bending) frequency of the reduced rod; drive at half of
+    // it, so the second harmonic of the inertia loading (2Ω) sits on the mode.
+    let f1 = rb0.frequencies_hz[0];
+    let omega = PI * f1;
+    eprintln!("first rod frequency {f1:.1} Hz → crank speed Ω = {omega:.1} rad/s (2Ω = ω₁)");
+    set_speed(&mut scene, omega);
+    let model = build(&scene, &rb0);
+    let period = 2.0 * PI / omega;
+    let n_rev = 100;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, scene.solver.rho_inf, Default::default()).unwrap();
+    let hist = run(&model, &mut s, 10 * n_rev);
+    let l = rod_length(&rb0);
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    let el_max = hist.iter().map(|q| q[5].abs()).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    let st = s.stats();
+    eprintln!(
+        "10 rev near resonance: max deflection {d_max:e} m, max |elongation| {el_max:e} m, |Φ| {phi:e}, ||θ|−1| {unit:e}, Newton {} it / {} steps (max {})",
+        st.iterations, st.steps, st.max_iterations_in_step
+    );
+    // Bounded: the linear rod model stays in its small-deformation range (deflection below
+    // 1 % of L; the default speed gives ~1e-5 m); and it is excited: well above the
+    // default-speed level scaled quasi-statically by (Ω/150)².
+    assert!(d_max < 0.01 * l && el_max < 1e-3 * l, "deflection {d_max:e} m, elongation {el_max:e} m");
+    assert!(phi < 1e-9 && unit < 1e-12);
+    assert!(st.max_iterations_in_step < 20);
+}
+
+#[test]
+fn fine_mesh_high_modes_large_step_stays_stable() {
+    // The default 30-layer hex20 mesh with 24 structural modes (highest frequencies in the
+    // tens of kHz) and h = 1e-3 s: ω_max h ≫ 1, which ρ∞ = 0.5 damps instead of resolving.
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.reduction.structural_modes = 24;
+    let rb = reduce(&scene);
+    let f_max = rb.frequencies_hz.iter().copied().fold(0.0, f64::max);
+    eprintln!("24 modes: {:.0} … {f_max:.0} Hz, ω_max h = {:.0}", rb.frequencies_hz[0], 2.0 * PI * f_max * 1e-3);
+    assert!(2.0 * PI * f_max * 1e-3 > 100.0, "the case must be stiff");
+    let model = build(&scene, &rb);
+    let mut s = GeneralizedAlpha::new(&model.mechanism, 1e-3, 0.5, Default::default()).unwrap();
+    let hist = run(&model, &mut s, 200);
+    let l = rod_length(&rb);
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    // The slider still follows the closed form up to the rod's tiny elastic stretch.
+    let xs_err = hist.iter().map(|q| (q[2] - x_s(l, q[1])).abs()).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    eprintln!("h = 1e-3 s, 200 steps: max deflection {d_max:e} m, max |x_s − rigid| {xs_err:e} m, |Φ| {phi:e}");
+    // Bounds: the default-step run has deflection ~1e-5 m and slider deviation ~1e-6 m; an
+    // unstable or badly damped run would be orders of magnitude above 1e-3 L and 1e-4 m.
+    assert!(d_max < 1e-3 * l && xs_err < 1e-4, "deflection {d_max:e}, slider {xs_err:e}");
+    assert!(phi < 1e-9 && unit < 1e-12);
+}
+
+#[test]
+fn thermal_shock_stays_stable() {
+    // The heated scene with its ramp replaced by a 600 K step of the band temperature at
+    // t = 0.01 s (over 1e-7 s, far inside one step of 1e-4 s).
+    let mut scene = load_scene("slider_crank_heated");
+    set_axial_divisions(&mut scene, 15);
+    let t_ref = scene.body.material.reference_temperature;
+    let hot = t_ref + 600.0;
+    for p in &mut scene.body.patches {
+        if let PatchLoad::Temperature { temperature } = &mut p.load {
+            *temperature = Signal::Table { time: vec![0.0, 0.01, 0.01 + 1e-7], value: vec![t_ref, t_ref, hot] };
+        }
+    }
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let mut s = monolithic::solver(&scene, &model).unwrap();
+    let hist = run(&model, &mut s, 600);
+    let l = rod_length(&rb);
+    let before = &hist[98];
+    assert!((before[6] - t_ref).abs() < 1e-9, "cold before the shock");
+    let t_max = hist.iter().map(|q| q[6]).fold(0.0, f64::max);
+    let t_min = hist.iter().map(|q| q[6]).fold(f64::INFINITY, f64::min);
+    let el = hist.iter().map(|q| q[5]).collect::<Vec<_>>();
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    eprintln!("shock: T_max {t_max:.2} K (patch {hot:.2} K), elongation at end {:e} m, max deflection {d_max:e} m", el.last().unwrap());
+    // The peak is the prescribed patch temperature (a maximum principle; the reduced field
+    // holds the patch exactly through its constraint mode, overshoot elsewhere from modal
+    // truncation bounded by 2 % of ΔT).
+    assert!(t_max < hot + 0.02 * 600.0 && t_max > hot - 1e-6 && t_min >= t_ref - 1e-9);
+    // The rod heats and stretches after the shock, less than with the whole rod at ΔT.
+    let e_end = *el.last().unwrap();
+    assert!(e_end > 0.0 && e_end < 1.2e-5 * l * 600.0, "elongation {e_end:e}");
+    assert!(d_max < 1e-3 * l && phi < 1e-9 && unit < 1e-12);
+}
+
+#[test]
+fn passes_the_extreme_positions() {
+    // Steps landing exactly on φ = π/2 and 3π/2, where the slider stops and reverses
+    // (ẋ_s = e r Ω cos φ / x_s = 0), over three revolutions of the elastic rod.
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 15);
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let omega = model.crank_speed;
+    let n_rev = 200;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, 2.0 * PI / omega / n_rev as f64, 0.8, Default::default()).unwrap();
+    let l = rod_length(&rb);
+    let k = model.mechanism.vel_range(SLIDER).start;
+    let mut checked = 0;
+    for i in 1..=3 * n_rev {
+        let st = s.step().unwrap();
+        assert!(st.iterations < 20);
+        if i % (n_rev / 4) == 0 && (i / (n_rev / 4)) % 2 == 1 {
+            let q = monolithic::sample(&model, &s);
+            let v = s.velocities()[k];
+            // At the extremes the slider is at x_s(π/2) = √(L² − e² − r² ± 2 e r) up to the
+            // rod's elastic stretch (~1e-6 m at 150 rad/s), and nearly at rest: its speed is
+            // bounded by the elastic vibration velocity, far below the peak e r Ω / x_s·… ≈
+            // 1 m/s of the rigid mechanism.
+            assert!((q[2] - x_s(l, q[1])).abs() < 1e-5, "x_s {} vs {}", q[2], x_s(l, q[1]));
+            assert!(v.abs() < 1e-2, "slider speed {v} m/s at φ = {}", q[1]);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 6);
+    let (phi, unit) = drift(&s);
+    assert!(phi < 1e-9 && unit < 1e-12);
+}
+
+#[test]
+fn thousand_revolutions_bounded_energy_and_drift() {
+    // 1,000 revolutions of the elastic rod (coarse: 8 hex20 layers, 4 modes; 100 steps
+    // per revolution, ρ∞ = 0.8, modal damping on): the energy of each revolution repeats,
+    // the constraints do not drift, the Euler parameters stay unit.
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 8);
+    scene.reduction.structural_modes = 4;
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let n_rev = 100;
+    let period = 2.0 * PI / model.crank_speed;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, 0.8, Default::default()).unwrap();
+    let (mut phi_max, mut unit_max) = (0.0f64, 0.0f64);
+    let mut e_rev = Vec::new();
+    for _rev in 0..1000 {
+        let mut e_max = 0.0f64;
+        for _ in 0..n_rev {
+            s.step().expect("step converges");
+            e_max = e_max.max(mechanical_energy(&model, &s));
+        }
+        let (phi, unit) = drift(&s);
+        phi_max = phi_max.max(phi);
+        unit_max = unit_max.max(unit);
+        e_rev.push(e_max);
+    }
+    let (e_first, e_last) = (e_rev[10], e_rev[999]);
+    let spread = e_rev[10..].iter().fold(0.0f64, |m, &e| m.max((e - e_first).abs()));
+    let st = s.stats();
+    eprintln!(
+        "1000 rev: peak energy rev 10 {e_first:e} J, rev 1000 {e_last:e} J, max spread {spread:e} J; |Φ| ≤ {phi_max:e}, ||θ|−1| ≤ {unit_max:e}; {} steps, {} Newton it, {} factorisations",
+        st.steps, st.iterations, st.jacobian_updates
+    );
+    // Driven periodic motion: the peak energy per revolution is the same every revolution
+    // once the start-up transient has decayed (modal damping): bound 1e-3 relative. The
+    // position constraints hold to the Newton tolerance (≈ 1e-11 m), bound 1e-9 m; the
+    // quaternion norm drifts by round-off per step, bound 1e-10 after 1e5 steps.
+    assert!(spread < 1e-3 * e_first, "energy spread {spread:e} J");
+    assert!(phi_max < 1e-9 && unit_max < 1e-10);
+}
