@@ -287,3 +287,48 @@ fn thirty_revolutions_bounded_energy_and_drift() {
 fn thousand_revolutions_bounded_energy_and_drift() {
     long_run(1000);
 }
+
+#[test]
+fn rod_spinning_on_a_spherical_joint_conserves_energy() {
+    // A conservative flexible system without a driver: the elastic rod (damping off)
+    // hinged at end0 to ground by a spherical joint, spinning at 50 rad/s about the body z
+    // axis through the joint, no gravity. Kinetic plus strain energy must stay constant;
+    // the start (undeformed rod) excites the centrifugal stretch and bending.
+    use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
+    use thermoflex::body::FlexibleBody;
+    use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let rod = FlexibleBody::try_new(&rb).unwrap();
+    let mut mech = Mechanism::new(Vector3::zeros());
+    let mut v0 = DVector::zeros(6 + rb.n_f);
+    v0[5] = 50.0;
+    mech.add_body("rod", Box::new(rod.clone()), Pose { r: Vector3::zeros(), rot: UnitQuaternion::identity(), p_f: vec![0.0; rb.n_f] }, v0)
+        .unwrap();
+    let hinge = Frame { position: Vector3::zeros(), rotation: Matrix3::identity() };
+    mech.add_joint(JointKind::Spherical, Attach::Ground(hinge), Attach::Marker { body: 0, marker: 0 }).unwrap();
+    mech.make_consistent(1e-12).unwrap();
+    let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(0));
+    for h in [1e-4, 5e-5] {
+        let mut s = GeneralizedAlpha::new(&mech, h, 0.95, Default::default()).unwrap();
+        let e0 = energy(&s);
+        let mut worst = 0.0f64;
+        let mut res = Ok(());
+        while s.time() < 0.02 {
+            if let Err(e) = s.step() {
+                res = Err(e);
+                break;
+            }
+            worst = worst.max((energy(&s) - e0).abs());
+        }
+        let q = rod.elongation(&s.config(0));
+        eprintln!("spinning rod h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, elongation {q:e} m, end t {:.4}, {:?}", s.time(), res.as_ref().err());
+        // Measured 2.2e-7 E0 at h = 1e-4 s and 5.7e-8 E0 at 5e-5 s (second order): the
+        // O(h²) error of the scheme plus the small dissipation of ρ∞ = 0.95 on the
+        // unresolved axial mode; bound 1e-5 E0.
+        assert!(res.is_ok() && worst < 1e-5 * e0, "energy drift {worst:e} J of {e0:e} J");
+    }
+}
