@@ -411,3 +411,68 @@ fn undriven_elastic_slider_crank_conserves_energy() {
     // As for the spinning rod (2e-7 E0 measured there): bound 1e-5 E0.
     assert!(res.is_ok() && worst < 1e-5 * e0, "energy drift {worst:e} J of {e0:e} J");
 }
+
+/// Crank and elastic rod closed by a joint between the rod's end1 and ground at
+/// P = (√(L² − r²), 0, 0) on the crank axis: the crank turns freely (150 rad/s at t = 0),
+/// the rod sweeps a cone; a conservative system. Returns max |E − E0| / E0 over 0.02 s.
+fn cone(universal: bool) -> f64 {
+    use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+    use thermoflex::body::{FlexibleBody, RigidBody};
+    use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let rod = FlexibleBody::try_new(&rb).unwrap();
+    let (r, l) = (R, rod_length(&rb));
+    let zx = Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()]);
+    let mut mech = Mechanism::new(Vector3::zeros());
+    let ic = 0.5 * r * r / 12.0;
+    let crank = RigidBody::from_com(0.5, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
+        .with_marker(Vector3::zeros(), zx)
+        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let mut vc = DVector::zeros(6);
+    vc[3] = 150.0;
+    mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), vc).unwrap();
+    let pin = Vector3::new(0.0, 0.0, r);
+    let p = Vector3::new((l * l - r * r).sqrt(), 0.0, 0.0);
+    let u0 = (p - pin).normalize();
+    let y0 = Vector3::z().cross(&u0).normalize();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)])));
+    mech.add_body("rod", Box::new(rod.clone()), Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] }, DVector::zeros(6 + rb.n_f)).unwrap();
+    let mk = |body, marker| Attach::Marker { body, marker };
+    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0)).unwrap();
+    mech.add_joint(JointKind::Spherical, mk(0, 1), mk(1, 0)).unwrap();
+    let end = Attach::Ground(Frame { position: p, rotation: Matrix3::identity() });
+    let kind = if universal { JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() } } else { JointKind::Spherical };
+    mech.add_joint(kind, mk(1, 1), end).unwrap();
+    mech.make_consistent(1e-12).unwrap();
+    let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
+    let mut s = GeneralizedAlpha::new(&mech, 1e-4, 0.95, Default::default()).unwrap();
+    let e0 = energy(&s);
+    let mut worst = 0.0f64;
+    while s.time() < 0.02 {
+        if let Err(err) = s.step() {
+            eprintln!("cone (universal {universal}): {err}");
+            return f64::INFINITY;
+        }
+        worst = worst.max((energy(&s) - e0).abs());
+    }
+    eprintln!("cone (universal {universal}): E0 {e0:e} J, max |E − E0| {worst:e} J");
+    worst / e0
+}
+
+#[test]
+fn crank_rod_cone_with_spherical_end_conserves_energy() {
+    // Measured 7.2e-4 E0 at h = 1e-4 s (20× the spinning rod hinged at end1; the rod's
+    // free spin about its own axis between two spherical joints has almost no inertia).
+    // Not yet shown to converge at O(h²): bound 2e-3 E0, a guard against gross leaks.
+    assert!(cone(false) < 2e-3);
+}
+
+#[test]
+#[ignore = "bug: with a universal joint on the rod's end1 the conservative crank-rod cone diverges (Newton residual 7e8 at step 15, h = 1e-4 s); with a spherical joint there it runs; see the report"]
+fn crank_rod_cone_with_universal_end_conserves_energy() {
+    assert!(cone(true) < 1e-4);
+}
