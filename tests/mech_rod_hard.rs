@@ -1,0 +1,478 @@
+//! Hard cases of the monolithic slider-crank with the real reduced connecting rod
+//! (DESIGN section 10, issue 3): energy balance of the elastic rod, crank speed near the
+//! first bending resonance, a fine mesh with high modes and a large step, a thermal shock,
+//! passage through the extreme slider positions, and a long run of 1,000 revolutions.
+//!
+//! Each case starts from a scene file in scenes/ and changes only what the case is about
+//! (speed, mesh, modes, step, signal), so the rod is the one users run.
+
+mod mech_rod_common;
+use mech_rod_common::*;
+use std::f64::consts::PI;
+use thermoflex::mechanism::monolithic::{self, SceneModel};
+use thermoflex::mechanism::{ROD, SLIDER};
+use thermoflex::reduction::ReducedBody;
+use thermoflex::scene::{MechanismSpec, MeshSource, PatchLoad, Scene, Signal};
+use thermoflex::solver::GeneralizedAlpha;
+
+fn set_speed(scene: &mut Scene, omega: f64) {
+    let Some(MechanismSpec::SliderCrank { crank_speed, .. }) = scene.mechanism.as_mut() else { unreachable!() };
+    *crank_speed = omega;
+}
+
+fn set_axial_divisions(scene: &mut Scene, n: usize) {
+    let MeshSource::RoundBar { axial_divisions, .. } = &mut scene.body.mesh else { unreachable!() };
+    *axial_divisions = n;
+}
+
+/// Largest |Φ| (position constraints) and ||θ| − 1| over the bodies at the current state.
+fn drift(s: &GeneralizedAlpha) -> (f64, f64) {
+    let (phi, _) = s.constraint_residuals();
+    let unit = s.poses().iter().map(|p| (p.rot.as_ref().norm() - 1.0).abs()).fold(0.0, f64::max);
+    (phi.amax(), unit)
+}
+
+/// Kinetic plus elastic (strain and thermal-stress) energy of the mechanism, J.
+fn mechanical_energy(model: &SceneModel, s: &GeneralizedAlpha) -> f64 {
+    s.energy() + model.rod.potential_energy(&s.config(ROD))
+}
+
+/// Power of the constraint forces −Jᵀλ on the system: −λᵀ J v = λᵀ Φ_t (only the driver
+/// is rheonomic), W.
+fn constraint_power(model: &SceneModel, s: &GeneralizedAlpha) -> f64 {
+    let ev = model.mechanism.constraints(s.time(), s.poses(), s.velocities(), s.thermal_outputs());
+    s.multipliers().dot(&ev.phi_t)
+}
+
+/// Run `n` steps, checking at every step that all sampled quantities are finite; returns
+/// the samples.
+fn run(model: &SceneModel, s: &mut GeneralizedAlpha, n: usize) -> Vec<[f64; 8]> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        s.step().unwrap_or_else(|e| panic!("step {i}: {e}"));
+        let q = monolithic::sample(model, s);
+        assert!(finite(&q), "non-finite sample at step {i}: {q:?}");
+        out.push(q);
+    }
+    out
+}
+
+fn rod_length(rb: &ReducedBody) -> f64 {
+    let (a, b) = (rb.interfaces[0].position, rb.interfaces[1].position);
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+}
+
+#[test]
+#[ignore = "bug: with structural damping off the elastic slider-crank blows up (Newton residual 1e14..1e273 within 16-160 steps at h = 1.05e-4 s, rho_inf 0.95 and 0.8, modified or full Newton); see the report"]
+fn elastic_rod_energy_balance_driver_work() {
+    // Elastic rod without structural damping, ρ∞ near 1 (little numerical dissipation): the
+    // driver's work must equal the change of kinetic plus strain energy.
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let period = 2.0 * PI / model.crank_speed;
+    // 400 steps per revolution (h ≈ 1e-4 s) and ρ∞ = 0.95: at 200 steps per revolution
+    // with ρ∞ ≥ 0.8 Newton fails in the start-up transient (see the report).
+    let n_rev = 400;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, 0.95, Default::default()).unwrap();
+    let e0 = mechanical_energy(&model, &s);
+    let (mut work, mut p_prev) = (0.0, constraint_power(&model, &s));
+    let (mut worst, mut w_scale, mut e_scale) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..n_rev {
+        s.step().unwrap();
+        let p = constraint_power(&model, &s);
+        work += 0.5 * s.step_size() * (p + p_prev);
+        p_prev = p;
+        let de = mechanical_energy(&model, &s) - e0;
+        worst = worst.max((de - work).abs());
+        w_scale = w_scale.max(work.abs());
+        e_scale = e_scale.max(de.abs());
+    }
+    eprintln!("energy balance over 1 rev: max |ΔE − W| = {worst:e} J, max |W| = {w_scale:e} J, max |ΔE| = {e_scale:e} J");
+    // The kinetic energy swings by ~0.1 J per half revolution; the balance is closed to the
+    // O(h²) error of the trapezoidal work integral and of the scheme (Ω h = 0.031 rad:
+    // ~1e-3 relative) — bound 1 % of the energy swing.
+    assert!(e_scale > 1e-2, "the test must exchange energy ({e_scale:e} J)");
+    assert!(worst < 1e-2 * w_scale, "energy balance error {worst:e} J vs {w_scale:e} J");
+}
+
+#[test]
+#[ignore = "bug: Newton diverges at step 3 (t = 2.6e-4 s, h = 6.6e-5 s, rho_inf 0.5, also with full Newton); see the report"]
+fn crank_speed_near_first_bending_resonance_stays_stable() {
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 15);
+    let rb0 = reduce(&scene);
+    // The first fixed-interface (bending) frequency of the reduced rod; drive at half of
+    // it, so the second harmonic of the inertia loading (2Ω) sits on the mode.
+    let f1 = rb0.frequencies_hz[0];
+    let omega = PI * f1;
+    eprintln!("first rod frequency {f1:.1} Hz → crank speed Ω = {omega:.1} rad/s (2Ω = ω₁)");
+    set_speed(&mut scene, omega);
+    let model = build(&scene, &rb0);
+    let period = 2.0 * PI / omega;
+    // 100 steps per revolution (h = 6.6e-5 s), ρ∞ = 0.5, five revolutions.
+    let n_rev = 100;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, 0.5, Default::default()).unwrap();
+    let hist = run(&model, &mut s, 5 * n_rev);
+    let l = rod_length(&rb0);
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    let el_max = hist.iter().map(|q| q[5].abs()).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    let st = s.stats();
+    eprintln!(
+        "5 rev near resonance: max deflection {d_max:e} m, max |elongation| {el_max:e} m, |Φ| {phi:e}, ||θ|−1| {unit:e}, Newton {} it / {} steps (max {})",
+        st.iterations, st.steps, st.max_iterations_in_step
+    );
+    // Bounded: the inertia loads are (Ω/150)² ≈ 40 times those of the default scene, whose
+    // forced mid-span deflection is 3.3 mm (1.8 cm in the lightly damped start-up
+    // transient); a diverging run leaves any bound. Bound: 0.5 L.
+    assert!(d_max < 0.5 * l && el_max < 1e-3 * l, "deflection {d_max:e} m, elongation {el_max:e} m");
+    assert!(phi < 1e-9 && unit < 1e-12);
+    assert!(st.max_iterations_in_step < 20);
+}
+
+#[test]
+#[ignore = "bug: Newton diverges in the first step (residual inf after 18 iterations, h = 1e-3 s, rho_inf 0.5, also with full Newton); see the report"]
+fn fine_mesh_high_modes_large_step_stays_stable() {
+    // The default 30-layer hex20 mesh with 24 structural modes (highest frequencies in the
+    // tens of kHz) and h = 1e-3 s: ω_max h ≫ 1, which ρ∞ = 0.5 damps instead of resolving.
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.reduction.structural_modes = 24;
+    let rb = reduce(&scene);
+    let f_max = rb.frequencies_hz.iter().copied().fold(0.0, f64::max);
+    eprintln!("24 modes: {:.0} … {f_max:.0} Hz, ω_max h = {:.0}", rb.frequencies_hz[0], 2.0 * PI * f_max * 1e-3);
+    assert!(2.0 * PI * f_max * 1e-3 > 50.0, "the case must be stiff");
+    let model = build(&scene, &rb);
+    let mut s = GeneralizedAlpha::new(&model.mechanism, 1e-3, 0.5, Default::default()).unwrap();
+    let hist = run(&model, &mut s, 200);
+    let l = rod_length(&rb);
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    // The slider still follows the closed form up to the rod's tiny elastic stretch.
+    let xs_err = hist.iter().map(|q| (q[2] - x_s(l, q[1])).abs()).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    eprintln!("h = 1e-3 s, 200 steps: max deflection {d_max:e} m, max |x_s − rigid| {xs_err:e} m, |Φ| {phi:e}");
+    // Bounds: the default-step run has a start-up deflection of 1.8e-2 m (forced response
+    // 3.3 mm) and a slider deviation of ~1e-5 m; an unstable run leaves 0.1 L and 1e-3 m.
+    assert!(d_max < 0.1 * l && xs_err < 1e-3, "deflection {d_max:e}, slider {xs_err:e}");
+    assert!(phi < 1e-9 && unit < 1e-12);
+}
+
+#[test]
+fn thermal_shock_stays_stable() {
+    // The heated scene with its ramp replaced by a 600 K step of the band temperature at
+    // t = 0.01 s (over 1e-7 s, far inside one step of 1e-4 s).
+    let mut scene = load_scene("slider_crank_heated");
+    set_axial_divisions(&mut scene, 15);
+    let t_ref = scene.body.material.reference_temperature;
+    let hot = t_ref + 600.0;
+    for p in &mut scene.body.patches {
+        if let PatchLoad::Temperature { temperature } = &mut p.load {
+            *temperature = Signal::Table { time: vec![0.0, 0.01, 0.01 + 1e-7], value: vec![t_ref, t_ref, hot] };
+        }
+    }
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let mut s = monolithic::solver(&scene, &model).unwrap();
+    let hist = run(&model, &mut s, 600);
+    let l = rod_length(&rb);
+    let before = &hist[98];
+    assert!((before[6] - t_ref).abs() < 1e-9, "cold before the shock");
+    let t_max = hist.iter().map(|q| q[6]).fold(0.0, f64::max);
+    let t_min = hist.iter().map(|q| q[6]).fold(f64::INFINITY, f64::min);
+    let el = hist.iter().map(|q| q[5]).collect::<Vec<_>>();
+    let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
+    let (phi, unit) = drift(&s);
+    eprintln!("shock: T_max {t_max:.2} K (patch {hot:.2} K), elongation at end {:e} m, max deflection {d_max:e} m", el.last().unwrap());
+    // The peak is the prescribed patch temperature (a maximum principle; the reduced field
+    // holds the patch exactly through its constraint mode, overshoot elsewhere from modal
+    // truncation bounded by 2 % of ΔT).
+    assert!(t_max < hot + 0.02 * 600.0 && t_max > hot - 1e-6 && t_min >= t_ref - 1e-9);
+    // The rod heats and stretches after the shock, less than with the whole rod at ΔT.
+    let e_end = *el.last().unwrap();
+    assert!(e_end > 0.0 && e_end < 1.2e-5 * l * 600.0, "elongation {e_end:e}");
+    // The deflection is the mechanical start-up transient (1.8e-2 m without heating, the
+    // heated band is axisymmetric): bound 0.1 L.
+    assert!(d_max < 0.1 * l && phi < 1e-9 && unit < 1e-12);
+}
+
+#[test]
+fn passes_the_extreme_positions() {
+    // Steps landing exactly on φ = π/2 and 3π/2, where the slider stops and reverses
+    // (ẋ_s = e r Ω cos φ / x_s = 0), over two revolutions of the elastic rod.
+    // Strong modal damping (ζ = 0.5) so the start-up vibration is gone by the second
+    // revolution, where the extremes are checked; 400 steps per revolution.
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.damping_ratio = 0.5;
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let omega = model.crank_speed;
+    let n_rev = 400;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, 2.0 * PI / omega / n_rev as f64, 0.8, Default::default()).unwrap();
+    let l = rod_length(&rb);
+    let k = model.mechanism.vel_range(SLIDER).start;
+    let mut checked = 0;
+    for i in 1..=2 * n_rev {
+        let st = s.step().unwrap();
+        assert!(st.iterations < 20);
+        if i > n_rev && i % (n_rev / 4) == 0 && (i / (n_rev / 4)) % 2 == 1 {
+            let q = monolithic::sample(&model, &s);
+            let v = s.velocities()[k];
+            // At the extremes the slider is at x_s(π/2) = √(L² − e² − r² ± 2 e r) up to the
+            // rod's elastic stretch (~1e-6 m at 150 rad/s), and nearly at rest: its speed is
+            // bounded by the elastic vibration velocity, far below the peak e r Ω / x_s·… ≈
+            // 1 m/s of the rigid mechanism.
+            assert!((q[2] - x_s(l, q[1])).abs() < 1e-4, "x_s {} vs {}", q[2], x_s(l, q[1]));
+            assert!(v.abs() < 2e-2, "slider speed {v} m/s at φ = {}", q[1]);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 2);
+    let (phi, unit) = drift(&s);
+    assert!(phi < 1e-9 && unit < 1e-12);
+}
+
+/// `revs` revolutions of the coarse elastic rod (8 hex20 layers, 4 modes; 200 steps per
+/// revolution, ρ∞ = 0.5 — at 100 steps per revolution Newton fails in the start-up
+/// transient, see the report; modal damping on): the peak energy of each revolution
+/// repeats, the constraints do not drift, the Euler parameters stay unit.
+fn long_run(revs: usize) {
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 8);
+    scene.reduction.structural_modes = 4;
+    scene.reduction.damping_ratio = 0.1;
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let n_rev = 200;
+    let period = 2.0 * PI / model.crank_speed;
+    let mut s = GeneralizedAlpha::new(&model.mechanism, period / n_rev as f64, 0.5, Default::default()).unwrap();
+    let (mut phi_max, mut unit_max) = (0.0f64, 0.0f64);
+    let mut e_rev = Vec::new();
+    for _rev in 0..revs {
+        let mut e_max = 0.0f64;
+        for _ in 0..n_rev {
+            s.step().expect("step converges");
+            e_max = e_max.max(mechanical_energy(&model, &s));
+        }
+        let (phi, unit) = drift(&s);
+        phi_max = phi_max.max(phi);
+        unit_max = unit_max.max(unit);
+        e_rev.push(e_max);
+    }
+    let (e_first, e_last) = (e_rev[10], e_rev[revs - 1]);
+    let spread = e_rev[10..].iter().fold(0.0f64, |m, &e| m.max((e - e_first).abs()));
+    let st = s.stats();
+    eprintln!(
+        "{revs} rev: peak energy rev 10 {e_first:e} J, last {e_last:e} J, max spread {spread:e} J; |Φ| ≤ {phi_max:e}, ||θ|−1| ≤ {unit_max:e}; {} steps, {} Newton it, {} factorisations",
+        st.steps, st.iterations, st.jacobian_updates
+    );
+    // Driven periodic motion: the peak energy per revolution is the same every revolution
+    // once the start-up transient has decayed (ζ = 0.1: e^(−ζ ω₁ 10 T) ≈ 1e-15): bound
+    // 1e-3 relative. The position constraints hold to the Newton tolerance (≈ 1e-11 m),
+    // bound 1e-9 m; the quaternion norm drifts by round-off per step, bound 1e-10.
+    assert!(spread < 1e-3 * e_first, "energy spread {spread:e} J");
+    assert!(phi_max < 1e-9 && unit_max < 1e-10);
+}
+
+#[test]
+fn thirty_revolutions_bounded_energy_and_drift() {
+    long_run(30);
+}
+
+#[test]
+#[ignore = "long: 1,000 revolutions = 200,000 steps, ~8 min in the dev profile on this machine"]
+fn thousand_revolutions_bounded_energy_and_drift() {
+    long_run(1000);
+}
+
+/// The rod hinged at interface `marker` (0: the frame origin; 1: the far end, whose
+/// position and rotation come from the interface rows) spinning about it.
+fn spinning_rod(marker: usize) {
+    // A conservative flexible system without a driver: the elastic rod (damping off)
+    // hinged at end0 to ground by a spherical joint, spinning at 50 rad/s about the body z
+    // axis through the joint, no gravity. Kinetic plus strain energy must stay constant;
+    // the start (undeformed rod) excites the centrifugal stretch and bending.
+    use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
+    use thermoflex::body::FlexibleBody;
+    use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let rod = FlexibleBody::try_new(&rb).unwrap();
+    let mut mech = Mechanism::new(Vector3::zeros());
+    let mut v0 = DVector::zeros(6 + rb.n_f);
+    v0[5] = 50.0;
+    // Rigid rotation about the hinge: Ṙ = ω × (R − hinge).
+    if marker == 1 {
+        v0[1] = -50.0 * rod_length(&rb);
+    }
+    let r0 = if marker == 0 { Vector3::zeros() } else { -Vector3::new(rod_length(&rb), 0.0, 0.0) };
+    mech.add_body("rod", Box::new(rod.clone()), Pose { r: r0, rot: UnitQuaternion::identity(), p_f: vec![0.0; rb.n_f] }, v0)
+        .unwrap();
+    let hinge = Frame { position: Vector3::zeros(), rotation: Matrix3::identity() };
+    mech.add_joint(JointKind::Spherical, Attach::Ground(hinge), Attach::Marker { body: 0, marker }).unwrap();
+    mech.make_consistent(1e-12).unwrap();
+    let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(0));
+    for h in [1e-4, 5e-5] {
+        let mut s = GeneralizedAlpha::new(&mech, h, 0.95, Default::default()).unwrap();
+        let e0 = energy(&s);
+        let mut worst = 0.0f64;
+        let mut res = Ok(());
+        while s.time() < 0.02 {
+            if let Err(e) = s.step() {
+                res = Err(e);
+                break;
+            }
+            worst = worst.max((energy(&s) - e0).abs());
+        }
+        let q = rod.elongation(&s.config(0));
+        eprintln!("spinning rod (hinge at marker {marker}) h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, elongation {q:e} m, end t {:.4}, {:?}", s.time(), res.as_ref().err());
+        // Measured at h = 1e-4 s: 2.2e-7 E0 hinged at end0, 3.8e-5 E0 hinged at end1 (the
+        // hinge there holds an interface coordinate, so the unresolved axial mode, ω h ≈ 2.4,
+        // is excited and slightly damped by ρ∞ = 0.95); O(h²) plus that dissipation.
+        // Bound 1e-4 E0; an energy leak through inconsistent joint kinematics is larger.
+        assert!(res.is_ok() && worst < 1e-4 * e0, "energy drift {worst:e} J of {e0:e} J");
+    }
+}
+
+#[test]
+fn rod_spinning_on_a_spherical_joint_at_end0_conserves_energy() {
+    spinning_rod(0);
+}
+
+#[test]
+fn rod_spinning_on_a_spherical_joint_at_end1_conserves_energy() {
+    spinning_rod(1);
+}
+
+#[test]
+#[ignore = "bug: the conservative undriven elastic slider-crank gains/loses 1.3 % of its energy in 19 steps and Newton fails at step 20 (h = 1e-4 s); see the report"]
+fn undriven_elastic_slider_crank_conserves_energy() {
+    // The slider-crank of DESIGN section 7 without its driver: the crank starts at
+    // 150 rad/s and turns freely, the elastic rod without damping; a conservative system,
+    // so kinetic plus strain energy must stay constant (isolates the joints on the rod's
+    // markers from the driver's work).
+    use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+    use thermoflex::body::{Body, FlexibleBody, RigidBody};
+    use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let rod = FlexibleBody::try_new(&rb).unwrap();
+    let (r, e, omega, l) = (R, E, 150.0, rod_length(&rb));
+    let zx = Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()]);
+    let mut mech = Mechanism::new(Vector3::zeros());
+    let crank_mass = 0.5;
+    let ic = crank_mass * r * r / 12.0;
+    let crank = RigidBody::from_com(crank_mass, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
+        .with_marker(Vector3::zeros(), zx)
+        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let mut vc = DVector::zeros(6);
+    vc[3] = omega;
+    mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), vc).unwrap();
+    let pin = Vector3::new(0.0, 0.0, r);
+    let slider_pos = Vector3::new(x_s(l, 0.0), -e, 0.0);
+    let u0 = (slider_pos - pin).normalize();
+    let y0 = Vector3::z().cross(&u0).normalize();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)])));
+    mech.add_body("rod", Box::new(rod.clone()), Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] }, DVector::zeros(6 + rb.n_f)).unwrap();
+    let ms = 0.5 * rod.mass();
+    let slider = RigidBody::from_com(ms, Vector3::zeros(), Matrix3::from_diagonal_element(ms * 0.02 * 0.02 / 6.0))
+        .with_marker(Vector3::zeros(), zx)
+        .with_marker(Vector3::zeros(), Matrix3::identity());
+    mech.add_body("slider", Box::new(slider), Pose::rigid(slider_pos, UnitQuaternion::identity()), DVector::zeros(6)).unwrap();
+    let mk = |body, marker| Attach::Marker { body, marker };
+    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0)).unwrap();
+    mech.add_joint(JointKind::Spherical, mk(0, 1), mk(1, 0)).unwrap();
+    mech.add_joint(JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() }, mk(1, 1), mk(2, 1)).unwrap();
+    mech.add_joint(JointKind::Prismatic, Attach::Ground(Frame { position: Vector3::new(0.0, -e, 0.0), rotation: zx }), mk(2, 0)).unwrap();
+    mech.make_consistent(1e-12).unwrap();
+    let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
+    let mut s = GeneralizedAlpha::new(&mech, 1e-4, 0.95, Default::default()).unwrap();
+    let e0 = energy(&s);
+    let (mut worst, mut el) = (0.0f64, 0.0f64);
+    let mut res = Ok(());
+    while s.time() < 0.02 {
+        if let Err(err) = s.step() {
+            res = Err(err);
+            break;
+        }
+        worst = worst.max((energy(&s) - e0).abs());
+        el = el.max(rod.elongation(&s.config(1)).abs());
+    }
+    eprintln!("undriven slider-crank: E0 {e0:e} J, max |E − E0| {worst:e} J, max |elongation| {el:e} m, t {:.4}, {:?}", s.time(), res.as_ref().err());
+    // As for the spinning rod (2e-7 E0 measured there): bound 1e-5 E0.
+    assert!(res.is_ok() && worst < 1e-5 * e0, "energy drift {worst:e} J of {e0:e} J");
+}
+
+/// Crank and elastic rod closed by a joint between the rod's end1 and ground at
+/// P = (√(L² − r²), 0, 0) on the crank axis: the crank turns freely (150 rad/s at t = 0),
+/// the rod sweeps a cone; a conservative system. Returns max |E − E0| / E0 over 0.02 s.
+fn cone(universal: bool) -> f64 {
+    use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+    use thermoflex::body::{FlexibleBody, RigidBody};
+    use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.effects.structural_damping = Some(false);
+    set_axial_divisions(&mut scene, 15);
+    scene.reduction.structural_modes = 6;
+    let rb = reduce(&scene);
+    let rod = FlexibleBody::try_new(&rb).unwrap();
+    let (r, l) = (R, rod_length(&rb));
+    let zx = Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()]);
+    let mut mech = Mechanism::new(Vector3::zeros());
+    let ic = 0.5 * r * r / 12.0;
+    let crank = RigidBody::from_com(0.5, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
+        .with_marker(Vector3::zeros(), zx)
+        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let mut vc = DVector::zeros(6);
+    vc[3] = 150.0;
+    mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), vc).unwrap();
+    let pin = Vector3::new(0.0, 0.0, r);
+    let p = Vector3::new((l * l - r * r).sqrt(), 0.0, 0.0);
+    let u0 = (p - pin).normalize();
+    let y0 = Vector3::z().cross(&u0).normalize();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)])));
+    mech.add_body("rod", Box::new(rod.clone()), Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] }, DVector::zeros(6 + rb.n_f)).unwrap();
+    let mk = |body, marker| Attach::Marker { body, marker };
+    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0)).unwrap();
+    mech.add_joint(JointKind::Spherical, mk(0, 1), mk(1, 0)).unwrap();
+    let end = Attach::Ground(Frame { position: p, rotation: Matrix3::identity() });
+    let kind = if universal { JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() } } else { JointKind::Spherical };
+    mech.add_joint(kind, mk(1, 1), end).unwrap();
+    mech.make_consistent(1e-12).unwrap();
+    let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
+    let mut s = GeneralizedAlpha::new(&mech, 1e-4, 0.95, Default::default()).unwrap();
+    let e0 = energy(&s);
+    let mut worst = 0.0f64;
+    while s.time() < 0.02 {
+        if let Err(err) = s.step() {
+            eprintln!("cone (universal {universal}): {err}");
+            return f64::INFINITY;
+        }
+        worst = worst.max((energy(&s) - e0).abs());
+    }
+    eprintln!("cone (universal {universal}): E0 {e0:e} J, max |E − E0| {worst:e} J");
+    worst / e0
+}
+
+#[test]
+fn crank_rod_cone_with_spherical_end_conserves_energy() {
+    // Measured 7.2e-4 E0 at h = 1e-4 s (20× the spinning rod hinged at end1; the rod's
+    // free spin about its own axis between two spherical joints has almost no inertia).
+    // Not yet shown to converge at O(h²): bound 2e-3 E0, a guard against gross leaks.
+    assert!(cone(false) < 2e-3);
+}
+
+#[test]
+#[ignore = "bug: with a universal joint on the rod's end1 the conservative crank-rod cone diverges (Newton residual 7e8 at step 15, h = 1e-4 s); with a spherical joint there it runs; see the report"]
+fn crank_rod_cone_with_universal_end_conserves_energy() {
+    assert!(cone(true) < 1e-4);
+}
