@@ -106,11 +106,11 @@ class RodFMU:
     """The rod FMU driven by hand: value references by name, start values, the ME calls."""
 
     def __init__(self, fmu_path, unzipdir=None, name="rod"):
-        self.md = read_model_description(fmu_path)
+        self.md = read_model_description(fmu_path, validate=False)  # validation is test_fmu_validate.py's job
         self.unzipped = extract(fmu_path, unzipdir=unzipdir)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=self.unzipped,
-                             modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName=name)
+        self.name = name
+        self.fmu = self._new()
         self.n = self.md.numberOfContinuousStates
         self.state_names = [d.variable.name[4:-1] for d in self.md.derivatives]  # der(x) -> x
         mk = lambda k, what, n: [self.vr[f"marker[{k}].{what}[{i}]"] for i in range(1, n + 1)]
@@ -120,12 +120,17 @@ class RodFMU:
         self.load_vrs = [mk(k, "force", 3) + mk(k, "moment", 3) for k in (1, 2)]
         self.instantiated = False
 
+    def _new(self):
+        return FMU2Model(guid=self.md.guid, unzipDirectory=self.unzipped,
+                         modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName=self.name)
+
     def start(self, start_values, inputs):
         """Instantiate, set the start values (parameters) and inputs, initialize, enter
         continuous-time mode."""
         if self.instantiated:
             self.fmu.terminate()
-            self.fmu.freeInstance()
+            self.fmu.freeInstance()  # fmpy also unloads the library here: load a fresh one
+            self.fmu = self._new()
         self.fmu.instantiate()
         self.instantiated = True
         self.fmu.setupExperiment(startTime=0.0)
