@@ -3,12 +3,14 @@
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
 //! * `thermoflex check [SCENE] [--out DIR]` — the rod FMU in an external crank-slider loop
 //!   against the monolithic solver; exits non-zero when they disagree.
+//! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
 //! with a heated connecting rod, `scenes/slider_crank_heated.toml`).
 
 mod check;
 mod common;
+mod fmu;
 mod reduce;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +29,8 @@ enum Command {
     Reduce(reduce::Args),
     /// Run the scene's FMU in an external crank-slider loop and compare with the monolithic solver.
     Check(check::Args),
+    /// Reduce a scene (or load a body file) and package it as an FMI 2.0 FMU.
+    Fmu(fmu::Args),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +42,7 @@ fn main() -> ExitCode {
             Ok(false) => return ExitCode::from(2),
             Err(e) => Err(e),
         },
+        Command::Fmu(args) => fmu::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
