@@ -79,7 +79,8 @@ fn default_rod_report_and_body_file() {
     assert_eq!(report["coordinates"]["p_f"].as_u64(), Some(body.n_f as u64));
     assert_eq!(report["coordinates"]["p_T"].as_u64(), Some(body.n_t as u64));
     let mass = std::f64::consts::PI * r * r * l * rho;
-    // The mesh's polygonal section under-estimates the circle's area slightly (2 %).
+    // The mapped mesh section approximates the circle (measured 0.08 % low); 2 % catches a
+    // wrong density or volume, not the discretisation.
     assert!((body.invariants.mass - mass).abs() < 0.02 * mass, "mass {} kg, πr²Lρ = {mass} kg", body.invariants.mass);
 }
 
