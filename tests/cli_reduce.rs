@@ -55,7 +55,7 @@ fn default_rod_report_and_body_file() {
     // frame fixes end0, the fixed-interface modes fix end1): f₁ = (β₁L)² / (2π L²) ·
     // √(EI/ρA), β₁L = 4.730041, round section EI/ρA = E r² / (4ρ). 1 %: the Hex20 mesh
     // (30 axial elements) and shear (L/r = 100, Timoshenko ≈ 0.1 %) move it by less.
-    let (e, rho, r, l) = (200e9, 7870.0, 0.003, 0.30);
+    let (e, rho, r, l): (f64, f64, f64, f64) = (200e9, 7870.0, 0.003, 0.30);
     let beta_l: f64 = 4.730_040_7;
     let f1 = beta_l.powi(2) / (2.0 * std::f64::consts::PI * l * l) * (e * r * r / (4.0 * rho)).sqrt();
     assert!((f[0] - f1).abs() < 0.01 * f1, "first frequency {} Hz, Euler-Bernoulli {f1} Hz", f[0]);
