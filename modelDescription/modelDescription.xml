@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{ff43245a-0a33-ed90-87b3-7d3e09a4ee10}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 6 thermal states, 2 interfaces, 3 thermal patches, 47 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{247c5a96-1272-1298-5a19-a93fa144efd4}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 6 thermal states, 2 interfaces, 3 thermal patches, 47 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="thermoflex" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <CoSimulation modelIdentifier="thermoflex" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
@@ -53,15 +53,15 @@
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="p_f[1]" valueReference="7" description="structural coordinate p_f,1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.582706849829546e-5"/>
+      <Real unit="1" nominal="2.582706849829548e-5"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="p_f[2]" valueReference="8" description="structural coordinate p_f,2" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295464e-5"/>
+      <Real unit="1" nominal="2.5827068498295474e-5"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="p_f[3]" valueReference="9" description="structural coordinate p_f,3" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295454e-5"/>
+      <Real unit="1" nominal="2.582706849829546e-5"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="p_f[4]" valueReference="10" description="structural coordinate p_f,4" causality="local" variability="continuous" initial="calculated">
@@ -69,19 +69,19 @@
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="p_f[5]" valueReference="11" description="structural coordinate p_f,5" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295464e-5"/>
+      <Real unit="1" nominal="2.5827068498295474e-5"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="p_f[6]" valueReference="12" description="structural coordinate p_f,6" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295474e-5"/>
+      <Real unit="1" nominal="2.582706849829547e-5"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="p_f[7]" valueReference="13" description="structural coordinate p_f,7" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295437e-5"/>
+      <Real unit="1" nominal="2.5827068498295488e-5"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="p_f[8]" valueReference="14" description="structural coordinate p_f,8" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="2.5827068498295464e-5"/>
+      <Real unit="1" nominal="2.582706849829547e-5"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="p_f[9]" valueReference="15" description="structural coordinate p_f,9" causality="local" variability="continuous" initial="calculated">
@@ -133,35 +133,35 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="p_f_dot[1]" valueReference="27" description="structural velocity ṗ_f,1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.048734355977159964"/>
+      <Real unit="1/s" nominal="0.048734355953339706"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="p_f_dot[2]" valueReference="28" description="structural velocity ṗ_f,2" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.048734355897062404"/>
+      <Real unit="1/s" nominal="0.04873435592660416"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="p_f_dot[3]" valueReference="29" description="structural velocity ṗ_f,3" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.13406461957404497"/>
+      <Real unit="1/s" nominal="0.13406461957658414"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="p_f_dot[4]" valueReference="30" description="structural velocity ṗ_f,4" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.13406461957414542"/>
+      <Real unit="1/s" nominal="0.13406461957346444"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="p_f_dot[5]" valueReference="31" description="structural velocity ṗ_f,5" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.26211314677450964"/>
+      <Real unit="1/s" nominal="0.2621131467776676"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="p_f_dot[6]" valueReference="32" description="structural velocity ṗ_f,6" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.2621131467712802"/>
+      <Real unit="1/s" nominal="0.26211314677141506"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="p_f_dot[7]" valueReference="33" description="structural velocity ṗ_f,7" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.4318308496954457"/>
+      <Real unit="1/s" nominal="0.4318308496930527"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="p_f_dot[8]" valueReference="34" description="structural velocity ṗ_f,8" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" nominal="0.4318308496990849"/>
+      <Real unit="1/s" nominal="0.4318308496976656"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="p_f_dot[9]" valueReference="35" description="structural velocity ṗ_f,9" causality="local" variability="continuous" initial="calculated">
@@ -189,27 +189,27 @@
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="z[1]" valueReference="41" description="thermal state z_1 = p_T,1 + (G p_c)_1 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.05824906368375"/>
+      <Real unit="1" nominal="35.058169251853606"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="z[2]" valueReference="42" description="thermal state z_2 = p_T,2 + (G p_c)_2 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.0582480292876"/>
+      <Real unit="1" nominal="35.058168217467504"/>
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="z[3]" valueReference="43" description="thermal state z_3 = p_T,3 + (G p_c)_3 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.057399753483175"/>
+      <Real unit="1" nominal="35.057395093930445"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="z[4]" valueReference="44" description="thermal state z_4 = p_T,4 + (G p_c)_4 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.05739871793732"/>
+      <Real unit="1" nominal="35.05739405839068"/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="z[5]" valueReference="45" description="thermal state z_5 = p_T,5 + (G p_c)_5 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.05062025110363"/>
+      <Real unit="1" nominal="35.0506182717461"/>
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="z[6]" valueReference="46" description="thermal state z_6 = p_T,6 + (G p_c)_6 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="35.05061921132907"/>
+      <Real unit="1" nominal="35.050617231968054"/>
     </ScalarVariable>
     <!-- index 48 -->
     <ScalarVariable name="der(R[1])" valueReference="47" description="derivative of frame origin R, global axis 1" causality="local" variability="continuous" initial="calculated">
