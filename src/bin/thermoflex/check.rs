@@ -29,7 +29,7 @@ use std::time::Instant;
 use thermoflex::fmi::host::{self, ModelExchange};
 use thermoflex::mechanism::monolithic::{self, QUANTITIES};
 use thermoflex::mechanism::ROD;
-use thermoflex::reduction::{self, PatchKind, ReducedBody};
+use thermoflex::reduction::{PatchKind, ReducedBody};
 use thermoflex::scene::{MechanismSpec, PatchLoad, Scene, Signal};
 
 #[derive(clap::Args)]
@@ -448,7 +448,7 @@ pub fn run(args: Args) -> Result<bool, String> {
     };
     let MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, .. } = *spec;
 
-    let (rb, _) = reduction::reduce(&scene, &base, &mut |_| {}).map_err(|e| e.to_string())?;
+    let (rb, _) = common::reduce_with_bar(&scene, &base)?;
     let fmu_path = scene_fmu(&args, &out, &scene, &rb)?;
     let unzipped = out.join("check_fmu");
     let _ = std::fs::remove_dir_all(&unzipped);

@@ -3,6 +3,7 @@
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use thermoflex::reduction::{self, ReducedBody, ReductionReport, Stage};
 use thermoflex::scene::{self, Scene};
 
 /// The scene named on the command line, or the built-in default; with the directory that
@@ -84,4 +85,25 @@ impl StageBar {
     pub fn finish(&self) {
         self.bar.finish_and_clear();
     }
+}
+
+/// Reduce the scene's body with a progress bar (stages, and the eigensolver's converged
+/// pairs inside the eigen stages); every command that reduces goes through here.
+pub fn reduce_with_bar(scene: &Scene, base: &Path) -> Result<(ReducedBody, ReductionReport), String> {
+    let bar = StageBar::new(Stage::ALL.len(), "reduce");
+    let result = reduction::reduce_with_progress(scene, base, &mut |stage, detail| {
+        let index = Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0);
+        match detail {
+            None => bar.stage(index, stage.label()),
+            Some(p) => bar.fraction(
+                index,
+                stage.label(),
+                p.converged as u64,
+                p.requested as u64,
+                &format!("(iteration {}, pairs converged)", p.iteration),
+            ),
+        }
+    });
+    bar.finish();
+    result.map_err(|e| e.to_string())
 }

@@ -6,7 +6,7 @@
 use crate::common;
 use std::path::PathBuf;
 use thermoflex::fmi;
-use thermoflex::reduction::{self, Stage};
+use thermoflex::reduction;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -30,16 +30,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let (scene, base) = common::read_scene(args.scene.as_deref())?;
     let body = match &args.body {
         Some(p) => reduction::file::load(p).map_err(|e| e.to_string())?,
-        None => {
-            let bar = common::progress_bar(Stage::ALL.len() as u64, "reduce");
-            let (body, _) = reduction::reduce(&scene, &base, &mut |stage| {
-                bar.set_position(Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as u64);
-                bar.set_message(stage.label());
-            })
-            .map_err(|e| e.to_string())?;
-            bar.finish_and_clear();
-            body
-        }
+        None => common::reduce_with_bar(&scene, &base)?.0
     };
     let library = match args.library.clone().or_else(fmi::package::find_library) {
         Some(l) => l,

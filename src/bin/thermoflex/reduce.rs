@@ -4,7 +4,7 @@
 use crate::common;
 use serde_json::json;
 use std::path::PathBuf;
-use thermoflex::reduction::{self, Stage};
+use thermoflex::reduction;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -18,22 +18,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), String> {
     let (scene, base) = common::read_scene(args.scene.as_deref())?;
     let out = common::out_dir(args.out.as_deref(), &scene)?;
-    let bar = common::StageBar::new(Stage::ALL.len(), "reduce");
-    let (body, report) = reduction::reduce_with_progress(&scene, &base, &mut |stage, detail| {
-        let index = Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0);
-        match detail {
-            None => bar.stage(index, stage.label()),
-            Some(p) => bar.fraction(
-                index,
-                stage.label(),
-                p.converged as u64,
-                p.requested as u64,
-                &format!("(iteration {}, pairs converged)", p.iteration),
-            ),
-        }
-    })
-    .map_err(|e| e.to_string())?;
-    bar.finish();
+    let (body, report) = common::reduce_with_bar(&scene, &base)?;
     let body_path = out.join("body.tfbody");
     let t0 = std::time::Instant::now();
     reduction::file::save(&body, &body_path).map_err(|e| e.to_string())?;

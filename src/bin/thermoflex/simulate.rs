@@ -14,7 +14,7 @@ use thermoflex::output::contour::{ContourPanel, Projection, temperature_contours
 use thermoflex::output::csv::HistoryWriter;
 use thermoflex::output::plot::line_plot;
 use thermoflex::output::vtk::{self, CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid};
-use thermoflex::reduction::{self, ReducedBody, Stage};
+use thermoflex::reduction::{self, ReducedBody};
 use thermoflex::solver::GeneralizedAlpha;
 
 #[derive(clap::Args)]
@@ -47,16 +47,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let out = common::out_dir(args.out.as_deref(), &scene)?;
     let rb = match &args.body {
         Some(path) => reduction::file::load(path).map_err(|e| e.to_string())?,
-        None => {
-            let bar = common::progress_bar(Stage::ALL.len() as u64, "reduce");
-            let (rb, _) = reduction::reduce(&scene, &base, &mut |stage| {
-                bar.set_position(Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as u64);
-                bar.set_message(stage.label());
-            })
-            .map_err(|e| e.to_string())?;
-            bar.finish_and_clear();
-            rb
-        }
+        None => common::reduce_with_bar(&scene, &base)?.0
     };
     let model = monolithic::build(&scene, &rb).map_err(|e| e.to_string())?;
     let mut solver = monolithic::solver(&scene, &model).map_err(|e| e.to_string())?;
