@@ -893,15 +893,6 @@ fn fe_pencil_options(shift: f64) -> EigenOptions {
 }
 
 fn diag_mean(a: &Sparse) -> f64 {
-    let sym = a.symbolic();
-    let (cp, ri, val) = (sym.col_ptr(), sym.row_idx(), a.val());
-    let mut sum = 0.0;
-    for col in 0..a.ncols() {
-        for e in cp[col]..cp[col + 1] {
-            if ri[e] == col {
-                sum += val[e];
-            }
-        }
-    }
-    sum / a.ncols().max(1) as f64
+    let d = linalg::diagonal(a);
+    d.iter().sum::<f64>() / d.len().max(1) as f64
 }
