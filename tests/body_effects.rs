@@ -2,7 +2,7 @@
 //! conduction is exactly the rigid body; thermal expansion, thermal inertia coupling and
 //! damping switch their terms off.
 
-mod body_common;
+use crate::body_common;
 
 use body_common::*;
 use nalgebra::{DMatrix, Matrix3, Vector3};

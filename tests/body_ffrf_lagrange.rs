@@ -2,7 +2,7 @@
 //! (Boltzmann–Hamel) equations of the kinetic energy summed over the NODAL field, and the
 //! inertia invariants against nodal sums.
 
-mod body_common;
+use crate::body_common;
 
 use body_common::*;
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};

@@ -2,7 +2,7 @@
 //! external loads conserves energy and angular momentum under RK4, with the error
 //! converging at fourth order; constant forces change the linear momentum as Newton says.
 
-mod body_common;
+use crate::body_common;
 
 use body_common::*;
 use nalgebra::{DVector, UnitQuaternion, Vector3};

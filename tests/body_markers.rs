@@ -2,7 +2,7 @@
 //! and rotations along a trajectory; interface loads against virtual power; output helpers
 //! against hand-computed values.
 
-mod body_common;
+use crate::body_common;
 
 use body_common::*;
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};

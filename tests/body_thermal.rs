@@ -1,7 +1,7 @@
 //! The reduced heat equation in z-form against the original C ṗ + K p = Q integrated with
 //! the input derivative known analytically; steady state; Jacobian; effect off.
 
-mod body_common;
+use crate::body_common;
 
 use body_common::*;
 use nalgebra::{DMatrix, DVector};

@@ -3,7 +3,7 @@
 //! (block-diagonal copies, a 2D tensor-product Laplacian), singular K with a negative
 //! shift, and the refusals.
 
-mod eigen_common;
+use crate::eigen_common;
 
 use eigen_common::*;
 use nalgebra::DMatrix;

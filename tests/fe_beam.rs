@@ -13,7 +13,7 @@
 //! theory ignores: measured +0.3–0.5 % on clamped modes that does not vanish under
 //! refinement, so the clamped tolerances carry it.
 
-mod fe_common;
+use crate::fe_common;
 use fe_common::*;
 use thermoflex::fe::{Mesh, assemble, build_mesh, face_nodes, select_faces};
 use thermoflex::scene::{ElementKind, FaceSelection, MeshSource};

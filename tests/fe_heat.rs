@@ -2,7 +2,7 @@
 //! conduction (Fourier series), the steady linear profile, a convecting fin, and free
 //! uniform heating (ΔL = α L ϑ, no stress).
 
-mod fe_common;
+use crate::fe_common;
 use fe_common::*;
 use nalgebra::DMatrix;
 use thermoflex::fe::{Mesh, assemble, build_mesh, convection, face_area, face_nodes, select_faces};

@@ -4,7 +4,7 @@
 //! coupling of a uniform temperature equals its boundary traction, and the mass and heat
 //! capacity sum to ρV and ρcV.
 
-mod fe_common;
+use crate::fe_common;
 use fe_common::*;
 use thermoflex::fe::shape::{corner_count, edges};
 use thermoflex::fe::{Face, Mesh, assemble, build_mesh, surface_load};

@@ -10,7 +10,7 @@ use std::sync::Mutex;
 use thermoflex::fmi::fmi2::*;
 use thermoflex::fmi::resources::guid;
 
-mod fmi_common;
+use crate::fmi_common;
 
 /// Receives the messages. Rust cannot define a C-variadic function, so this takes the one
 /// `%s` argument the FMU always passes explicitly; on the System V x86-64 and AArch64 Linux

@@ -3,7 +3,7 @@
 //! form) and Co-Simulation (heated band: the rod lengthens), the program's exit status
 //! telling; under valgrind too when it is installed.
 
-mod fmi_common;
+use crate::fmi_common;
 
 use std::path::Path;
 use std::process::Command;

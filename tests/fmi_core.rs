@@ -3,7 +3,7 @@
 //! conservation of momentum under the Co-Simulation integrator, directional derivatives,
 //! snapshots and the model description.
 
-mod fmi_common;
+use crate::fmi_common;
 
 use fmi_common::default_body;
 use nalgebra::{UnitQuaternion, Vector3};

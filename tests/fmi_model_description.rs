@@ -3,7 +3,7 @@
 //! The GUID is a content hash of the reduced body, so this also fails when the reduction's
 //! numbers change.
 
-mod fmi_common;
+use crate::fmi_common;
 
 use thermoflex::fmi::package::model_description_of;
 

@@ -3,7 +3,7 @@
 //! 0.02 × 0.02 m box bar, carry outward face sets, and broken files give errors with line
 //! numbers.
 
-mod fe_common;
+use crate::fe_common;
 use fe_common::*;
 use thermoflex::fe::{Mesh, assemble, build_mesh, face_area};
 use thermoflex::scene::{ElementKind, MeshSource};

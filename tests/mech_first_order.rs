@@ -2,7 +2,6 @@
 //! integrated in the generalized-α Newton loop, against the closed form; second-order
 //! convergence; a stiff state (τ ≪ h) stays bounded and accurate; p_T reaches Config::p_t.
 
-mod mech_common;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use thermoflex::body::RigidBody;
 use thermoflex::mechanism::{FirstOrder, Mechanism, Pose};

@@ -4,7 +4,7 @@
 //! acceleration v̇, at random (not assembled) configurations of two rigid bodies and of a
 //! body against the ground. Also checks the ModalRod test body's marker against differences.
 
-mod mech_common;
+use crate::mech_common;
 use mech_common::{ModalRod, Rng};
 use nalgebra::{DVector, Matrix3, Vector3};
 use thermoflex::body::RigidBody;

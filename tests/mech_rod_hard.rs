@@ -6,7 +6,7 @@
 //! Each case starts from a scene file in scenes/ and changes only what the case is about
 //! (speed, mesh, modes, step, signal), so the rod is the one users run.
 
-mod mech_rod_common;
+use crate::mech_rod_common;
 use mech_rod_common::*;
 use std::f64::consts::PI;
 use thermoflex::mechanism::monolithic::{self, SceneModel};

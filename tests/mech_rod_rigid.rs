@@ -2,7 +2,7 @@
 //! pipeline (reduction of the real meshed rod with `rigid = true`, monolithic model,
 //! generalized-α), against the closed form x_s(φ) = √(L² − e² − r² + 2 e r sin φ).
 
-mod mech_rod_common;
+use crate::mech_rod_common;
 use mech_rod_common::*;
 use std::f64::consts::PI;
 use thermoflex::mechanism::monolithic;

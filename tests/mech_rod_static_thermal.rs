@@ -22,7 +22,7 @@
 //! Coarse mesh (12 hex20 layers instead of 30) so that the dense full-FE solve is quick;
 //! the comparison is exact in the basis at any mesh, the coarseness only changes both sides.
 
-mod mech_rod_common;
+use crate::mech_rod_common;
 use mech_rod_common::*;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::sync::OnceLock;

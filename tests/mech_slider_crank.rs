@@ -2,7 +2,7 @@
 //! x_s(φ) = √(L² − e² − r² + 2 e r sin φ), second-order convergence, the dead centres, a
 //! long run, and errors for absurd steps and impossible geometry.
 
-mod mech_common;
+use crate::mech_common;
 use mech_common::*;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;

@@ -4,9 +4,10 @@
 # what .ci/run runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Build the binaries and the cdylib first: the CLI tests (check, fmu) and the FMU tests load
+# Build every target first (the same profile and features `cargo test` uses, so nothing is
+# built twice): the CLI tests (check, fmu) and the FMU tests load
 # target/debug/libthermoflex.so, which `cargo test` alone does not put there.
-cargo build
+cargo build --all-targets
 cargo test --no-fail-fast
 if [ -f tests/run_python.sh ]; then
   bash tests/run_python.sh
