@@ -416,6 +416,10 @@ fn undriven_elastic_slider_crank_conserves_energy() {
 /// P = (√(L² − r²), 0, 0) on the crank axis: the crank turns freely (150 rad/s at t = 0),
 /// the rod sweeps a cone; a conservative system. Returns max |E − E0| / E0 over 0.02 s.
 fn cone(universal: bool) -> f64 {
+    cone_with(universal, 1e-4, 0.95, 0.02)
+}
+
+fn cone_with(universal: bool, h: f64, rho: f64, t_end: f64) -> f64 {
     use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
     use thermoflex::body::{FlexibleBody, RigidBody};
     use thermoflex::mechanism::{Attach, Frame, JointKind, Mechanism, Pose};
@@ -449,18 +453,38 @@ fn cone(universal: bool) -> f64 {
     mech.add_joint(kind, mk(1, 1), end).unwrap();
     mech.make_consistent(1e-12).unwrap();
     let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
-    let mut s = GeneralizedAlpha::new(&mech, 1e-4, 0.95, Default::default()).unwrap();
+    let mut s = GeneralizedAlpha::new(&mech, h, rho, Default::default()).unwrap();
     let e0 = energy(&s);
     let mut worst = 0.0f64;
-    while s.time() < 0.02 {
-        if let Err(err) = s.step() {
-            eprintln!("cone (universal {universal}): {err}");
-            return f64::INFINITY;
+    let mut k = 0;
+    while s.time() < t_end {
+        match s.step() {
+            Err(err) => {
+                eprintln!("cone (universal {universal}): {err}");
+                return f64::INFINITY;
+            }
+            Ok(st) => {
+                k += 1;
+                if std::env::var_os("CONE_TRACE").is_some() && (k < 40 || k % 20 == 0) {
+                    eprintln!("  step {k} t {:.6} it {} upd {} dE/E0 {:.3e} pf {:?}", s.time(), st.iterations, st.jacobian_updates, (energy(&s) - e0) / e0, &s.config(1).p_f[..6]);
+                }
+            }
         }
         worst = worst.max((energy(&s) - e0).abs());
     }
     eprintln!("cone (universal {universal}): E0 {e0:e} J, max |E − E0| {worst:e} J");
     worst / e0
+}
+
+#[test]
+#[ignore = "diagnostic"]
+fn cone_diagnostic() {
+    for h in [1e-4, 2e-5, 5e-6] {
+        for rho in [0.95, 0.5] {
+            let w = cone_with(true, h, rho, 0.002);
+            eprintln!("universal h {h:e} rho {rho}: max|dE|/E0 {w:e}");
+        }
+    }
 }
 
 #[test]
