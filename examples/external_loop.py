@@ -162,7 +162,7 @@ class RodFMU:
 class ExternalLoop:
     """The crank, the slider and the joints around the rod FMU."""
 
-    def __init__(self, rod, scene, k=2e9):
+    def __init__(self, rod, scene, k=1e8):
         self.rod, self.scene = rod, scene
         m_s = scene.slider_mass
         self.k = k

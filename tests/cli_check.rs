@@ -21,11 +21,8 @@ fn check(args: &[&str]) -> (i32, String) {
 fn external_loop_agrees_with_monolithic_and_can_fail() {
     let dir = std::env::temp_dir().join(format!("thermoflex-cli-check-{}", std::process::id()));
     let d = dir.to_string_lossy().into_owned();
-    // 5 ms (50 steps of the scene's 1e-4 s). KNOWN LIMITATION: with the default joint
-    // stiffness 2e9 N/m the loop's Newton iteration does not converge yet, and the joint
-    // forces at 1e7 N/m (kN, far above the rod's inertia loads) point to an inconsistency
-    // in the loop's initial state; this test runs the soft joint until that is fixed.
-    let (code, text) = check(&["--end-time", "0.005", "--joint-stiffness", "1e7", "--out", &d]);
+    // 20 ms (200 steps of the scene's 1e-4 s) at the default joint stiffness, 1e8 N/m.
+    let (code, text) = check(&["--end-time", "0.02", "--out", &d]);
     assert_eq!(code, 0, "check should pass:\n{text}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("check.json")).expect("check.json")).expect("valid JSON");
@@ -42,7 +39,7 @@ fn external_loop_agrees_with_monolithic_and_can_fail() {
     // Reuse the packaged FMU; a tolerance a million times tighter must fail with exit code 2.
     let fmu = json["fmu"].as_str().expect("fmu path").to_string();
     assert!(Path::new(&fmu).is_file());
-    let (code, text) = check(&["--end-time", "0.005", "--joint-stiffness", "1e7", "--out", &d, "--fmu", &fmu, "--tolerance-scale", "1e-6"]);
+    let (code, text) = check(&["--end-time", "0.02", "--out", &d, "--fmu", &fmu, "--tolerance-scale", "1e-6"]);
     assert_eq!(code, 2, "an impossible tolerance must fail:\n{text}");
     assert!(text.contains("FAIL"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -481,6 +481,36 @@ impl Mechanism {
         Some((x.rows(0, nv).into_owned(), x.rows(nv, nc).into_owned()))
     }
 
+    /// The smallest correction d in the kinetic-energy norm ½ dᵀ M d with J d = g, first
+    /// over the rigid-body coordinates (R, θ of every body) alone, and over all coordinates
+    /// only when rigid-body motion cannot satisfy the constraints.
+    ///
+    /// Why rigid first: a flexible body's interface constraint modes carry almost no
+    /// inertia (the default rod's end rotations 6e-5 kg m², its twist 1e-7 kg m²), so the
+    /// kinetic-energy-minimal correction over all coordinates would start the mechanism with
+    /// the rod's ends whipping at thousands of rad/s (elastic energy it does not have) rather
+    /// than moving the rod as a rigid body.
+    fn least_change(&self, mass: &DMatrix<f64>, jac: &DMatrix<f64>, g: &DVector<f64>) -> Option<DVector<f64>> {
+        let rigid: Vec<usize> = (0..self.bodies.len()).flat_map(|b| self.vel_range(b).start..self.vel_range(b).start + 6).collect();
+        if rigid.len() < self.n_vel {
+            let m_r = mass.select_rows(&rigid).select_columns(&rigid);
+            let j_r = jac.select_columns(&rigid);
+            if let Some((d_r, _)) = Self::kkt_solve(&m_r, &j_r, &DVector::zeros(rigid.len()), g) {
+                // Accept only a solution that satisfies the constraints (redundant rows make
+                // the reduced system singular or inconsistent).
+                let scale = g.amax().max(f64::MIN_POSITIVE);
+                if (&j_r * &d_r - g).amax() <= 1e-9 * scale {
+                    let mut d = DVector::zeros(self.n_vel);
+                    for (k, &i) in rigid.iter().enumerate() {
+                        d[i] = d_r[k];
+                    }
+                    return Some(d);
+                }
+            }
+        }
+        Self::kkt_solve(mass, jac, &DVector::zeros(self.n_vel), g).map(|(d, _)| d)
+    }
+
     /// Consistent accelerations and multipliers from the index-1 system
     /// M v̇ + Jᵀ λ = h, J v̇ = γ.
     pub fn accelerations(
@@ -501,7 +531,7 @@ impl Mechanism {
     }
 
     /// Positions satisfying Φ(q, t) = 0 near `poses`: Gauss-Newton with mass-weighted
-    /// least-norm corrections (p_T held at `p_t`), to ‖Φ‖∞ ≤ `tol`.
+    /// least-norm corrections ([`Self::least_change`]; p_T held at `p_t`), to ‖Φ‖∞ ≤ `tol`.
     pub fn project_positions(
         &self,
         t: f64,
@@ -520,7 +550,7 @@ impl Mechanism {
                 return Ok(q);
             }
             let m = self.dynamics(&q, &v0, p_t).mass;
-            let Some((d, _)) = Self::kkt_solve(&m, &ev.jac, &DVector::zeros(self.n_vel), &(-&ev.phi)) else {
+            let Some(d) = self.least_change(&m, &ev.jac, &(-&ev.phi)) else {
                 return Err(MechanismError::Assembly {
                     what: "positions",
                     time: t,
@@ -540,7 +570,8 @@ impl Mechanism {
         })
     }
 
-    /// Velocities satisfying J v + Φ_t = 0 closest to `v_guess` in the kinetic-energy norm.
+    /// Velocities satisfying J v + Φ_t = 0 closest to `v_guess` (see [`Self::least_change`]:
+    /// rigid-body velocities first, the elastic velocities kept as given where possible).
     pub fn project_velocities(
         &self,
         t: f64,
@@ -550,8 +581,8 @@ impl Mechanism {
     ) -> Result<DVector<f64>, MechanismError> {
         let ev = self.constraints(t, poses, v_guess, p_t);
         let m = self.dynamics(poses, v_guess, p_t).mass;
-        let f = &m * v_guess;
-        Self::kkt_solve(&m, &ev.jac, &f, &(-&ev.phi_t)).map(|(v, _)| v).ok_or_else(|| MechanismError::Assembly {
+        let g = -(&ev.jac * v_guess + &ev.phi_t);
+        self.least_change(&m, &ev.jac, &g).map(|dv| v_guess + dv).ok_or_else(|| MechanismError::Assembly {
             what: "velocities",
             time: t,
             residual: (&ev.jac * v_guess + &ev.phi_t).amax(),

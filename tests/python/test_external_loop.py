@@ -22,7 +22,7 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SCENE = REPO / "scenes" / "slider_crank_heated.toml"
-END = 0.005  # s: 50 steps (soft joints, see the k below)
+END = 0.02  # s: 200 steps
 
 
 def _load_example():
@@ -44,13 +44,11 @@ def monolithic(tmp_path_factory):
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}, float(r.stdout.strip()), str(fmu)
 
 
-@pytest.mark.xfail(reason="open: slider error 6.6e-4 m vs tolerance 1.1e-4 m at k = 1e7 N/m (measured 21:01); "
-                          "the loop runs end to end, the agreement is not reached yet", strict=False)
 def test_external_loop_agrees_with_monolithic(monolithic, tmp_path):
     ex = _load_example()
     mono, mono_wall, rod_fmu = monolithic
     scene = ex.Scene(SCENE)
-    loop = ex.ExternalLoop(ex.RodFMU(rod_fmu, unzipdir=str(tmp_path / "unz")), scene, k=1e7)  # soft: the stiff (2e9) loop does not converge yet (see tests/cli_check.rs)
+    loop = ex.ExternalLoop(ex.RodFMU(rod_fmu, unzipdir=str(tmp_path / "unz")), scene, k=1e8)
     rows, wall = loop.run(END, scene.step)
     loop.close()
     ext = {name: rows[:, j] for j, name in enumerate(ex.COLUMNS)}

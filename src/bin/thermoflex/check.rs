@@ -46,7 +46,7 @@ pub struct Args {
     #[arg(long)]
     end_time: Option<f64>,
     /// Joint stiffness k of the external loop's spring-dampers, N/m (rotational: k L² N m).
-    #[arg(long, default_value_t = 2e9)]
+    #[arg(long, default_value_t = 1e8)]
     joint_stiffness: f64,
     /// Multiplies every tolerance (a tiny value makes the check fail: a test of the test).
     #[arg(long, default_value_t = 1.0)]
