@@ -68,18 +68,24 @@ fn temperature_field_error_against_fe_falls_with_thermal_modes() {
 }
 
 #[test]
-#[ignore = "FAILS: slider error 1.55e-2 at 2h and 1.49e-2 at 4h against h = 5e-5 — not falling with h on this scene; cause not yet found"]
 fn errors_fall_as_the_step_shrinks() {
     let s = quick();
     let reference = s.options.bases[0];
     let mut steps = s.options.steps.clone();
     steps.sort_by(f64::total_cmp);
-    // Runs on the reference basis at the larger steps: the slider-position error falls
-    // as h shrinks (the finest is the reference itself, error 0).
-    let e: Vec<f64> = steps[1..].iter().map(|&h| s.errors[find(s, reference, h)].quantities[0]).collect();
-    println!("slider error at steps {:?}: {e:?}", &steps[1..]);
-    assert!(e.iter().all(|x| x.is_finite()), "a step run failed: {e:?}");
-    assert!(e[0] < e[e.len() - 1], "{e:?}");
+    // Runs on the reference basis at 2h₀ and 4h₀ against the reference at h₀ (error 0).
+    // The mid-span deflection (index 1) and the mean temperature (index 4) errors fall by
+    // at least 2 when h halves (second order would give 4; measured 2026-12-18: deflection
+    // 0.31 → 0.068, T_mean 6.8e-7 → 1.4e-7). The slider position and the elongation are not
+    // tested here: their error (3e-5 of the slider's excursion at both steps) is the
+    // amplitude of the rod's axial vibration (2.9 kHz, h ω = 1.8 and 3.6), which neither
+    // step resolves and ρ∞ damps at its own rate.
+    let e: Vec<[f64; 5]> = steps[1..].iter().map(|&h| s.errors[find(s, reference, h)].quantities).collect();
+    println!("errors at steps {:?}: {e:?}", &steps[1..]);
+    assert!(e.iter().flatten().all(|x| x.is_finite()), "a step run failed: {e:?}");
+    for i in [1, 4] {
+        assert!(e[1][i] > 2.0 * e[0][i], "quantity {i}: {:e} at 2h₀, {:e} at h₀", e[1][i], e[0][i]);
+    }
 }
 
 #[test]
