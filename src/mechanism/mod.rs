@@ -585,7 +585,7 @@ impl Mechanism {
         self.least_change(&m, &ev.jac, &g).map(|dv| v_guess + dv).ok_or_else(|| MechanismError::Assembly {
             what: "velocities",
             time: t,
-            residual: (&ev.jac * v_guess + &ev.phi_t).amax(),
+            residual: g.amax(),
             iterations: 0,
             hint: "singular constraint Jacobian: redundant or degenerate joints".into(),
         })
