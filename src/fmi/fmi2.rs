@@ -2,7 +2,8 @@
 //! functions, a thin layer over [`super::core::Model`] that adds the FMI state machine,
 //! argument checking, logging and panic containment.
 //!
-//! Every entry point catches panics and returns `fmi2Error`; illegal call order, null
+//! Every entry point runs in the instance frame of [`super::instance`]: it catches panics and
+//! returns `fmi2Error`; illegal call order, null
 //! pointers, unknown value references, writes to non-settable variables and non-finite
 //! values return `fmi2Error` with a logger message naming the function and the state, and
 //! put the instance in the error state (FMI 2.0 §2.1.3: only `fmi2Get…`, `fmi2SetFMUstate`,
@@ -12,11 +13,9 @@
 
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals, clippy::missing_safety_doc)]
 
-use super::core::{Causality, Model, ModelState, Slot};
-use super::resources;
+use super::instance::{self, ALL, Api, CONT, ERR, EVENT, FAILED, GETTABLE, INIT, INST, Instance, SETTABLE, STEP, State, TERM, Version, check_nx, out_ptr, slice, slice_mut};
 use libc::{c_char, c_double, c_int, c_uint, c_void, size_t};
 use std::ffi::{CStr, CString};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 pub type fmi2Component = *mut c_void;
@@ -85,219 +84,6 @@ pub struct fmi2EventInfo {
     pub nextEventTime: fmi2Real,
 }
 
-/// States of the FMI 2 state machine (bit flags, so a function's allowed set is a mask).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-enum State {
-    Instantiated = 1,
-    InitializationMode = 2,
-    EventMode = 4,
-    ContinuousTimeMode = 8,
-    StepComplete = 16,
-    StepFailed = 32,
-    Terminated = 64,
-    Error = 128,
-}
-
-impl State {
-    fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-            State::StepComplete => "StepComplete",
-            State::StepFailed => "StepFailed",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-        }
-    }
-    fn from_u8(v: u8) -> Option<State> {
-        [
-            State::Instantiated,
-            State::InitializationMode,
-            State::EventMode,
-            State::ContinuousTimeMode,
-            State::StepComplete,
-            State::StepFailed,
-            State::Terminated,
-            State::Error,
-        ]
-        .into_iter()
-        .find(|s| *s as u32 as u8 == v)
-    }
-}
-
-use State as S;
-const INST: u32 = S::Instantiated as u32;
-const INIT: u32 = S::InitializationMode as u32;
-const EVENT: u32 = S::EventMode as u32;
-const CONT: u32 = S::ContinuousTimeMode as u32;
-const STEP: u32 = S::StepComplete as u32;
-const FAILED: u32 = S::StepFailed as u32;
-const TERM: u32 = S::Terminated as u32;
-const ERR: u32 = S::Error as u32;
-const ALL: u32 = INST | INIT | EVENT | CONT | STEP | FAILED | TERM | ERR;
-/// Where values may be read (FMI 2.0 tables: after instantiation, also for diagnosis).
-const GETTABLE: u32 = INIT | EVENT | CONT | STEP | FAILED | TERM | ERR;
-
-/// Which interface a function belongs to.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Api {
-    Both,
-    ModelExchange,
-    CoSimulation,
-}
-
-const MAGIC: u64 = 0x7468_6572_6d6f_666c; // "thermofl"
-const DEAD: u64 = 0;
-const STATE_MAGIC: u64 = 0x7466_5f73_7461_7465; // "tf_state"
-
-/// One FMU instance.
-pub struct Instance {
-    magic: u64,
-    name: CString,
-    co_simulation: bool,
-    state: State,
-    logger: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    logging_on: bool,
-    model: Model,
-    /// Co-Simulation: the time the last `fmi2DoStep` reached, and its status.
-    last_successful_time: f64,
-    last_step_status: fmi2Status,
-}
-
-/// A saved FMU state (`fmi2FMUstate` points to one).
-struct Snapshot {
-    magic: u64,
-    machine: State,
-    last_successful_time: f64,
-    model: ModelState,
-}
-
-impl Snapshot {
-    fn to_bytes(&self) -> Vec<u8> {
-        let mut b = vec![self.machine as u32 as u8];
-        b.extend_from_slice(&self.last_successful_time.to_le_bytes());
-        b.extend_from_slice(&self.model.to_bytes());
-        b
-    }
-}
-
-/// Log through the host's logger, if any: status, category and message (as a `%s` argument).
-fn log_with(logger: fmi2CallbackLogger, env: fmi2ComponentEnvironment, name: &CStr, status: fmi2Status, category: &CStr, msg: &str) {
-    let Some(logger) = logger else { return };
-    let msg = CString::new(msg.replace('\0', " ")).unwrap_or_default();
-    // SAFETY: the host promised a valid logger; every pointer is a live C string.
-    unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
-}
-
-impl Instance {
-    fn log_error(&self, msg: &str) {
-        log_with(self.logger, self.environment, &self.name, fmi2Error, c"logStatusError", msg);
-    }
-
-    fn log_call(&self, msg: &str) {
-        if self.logging_on {
-            log_with(self.logger, self.environment, &self.name, fmi2OK, c"logCalls", msg);
-        }
-    }
-
-    /// Report an error in `func`, enter the error state, return `fmi2Error`.
-    fn fail(&mut self, func: &str, msg: &str) -> fmi2Status {
-        self.log_error(&format!("{func}: {msg} (instance in state {})", self.state.name()));
-        self.state = State::Error;
-        fmi2Error
-    }
-
-    fn snapshot(&self) -> Snapshot {
-        Snapshot { magic: STATE_MAGIC, machine: self.state, last_successful_time: self.last_successful_time, model: self.model.snapshot() }
-    }
-}
-
-/// The instance behind a handle, if it is one of ours and alive (a freed or foreign pointer
-/// is detected on a best-effort basis through the magic number).
-unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance>() != 0 {
-        return None;
-    }
-    // SAFETY: the host passes a handle returned by fmi2Instantiate and not yet freed.
-    let inst = unsafe { &mut *(c as *mut Instance) };
-    (inst.magic == MAGIC).then_some(inst)
-}
-
-/// Common frame of every instance function: check the handle, the interface and the state,
-/// run `body` catching panics, and turn an `Err` into `fmi2Error` with a message.
-fn entry(c: fmi2Component, func: &'static str, api: Api, allowed: u32, body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
-    // SAFETY: see `instance`.
-    let Some(inst) = (unsafe { instance(c) }) else { return fmi2Error };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        inst.log_call(func);
-        match api {
-            Api::ModelExchange if inst.co_simulation => {
-                return Err("is a Model Exchange function; this instance is Co-Simulation".to_string());
-            }
-            Api::CoSimulation if !inst.co_simulation => {
-                return Err("is a Co-Simulation function; this instance is Model Exchange".to_string());
-            }
-            _ => {}
-        }
-        if inst.state as u32 & allowed == 0 {
-            return Err("illegal call sequence: not allowed in this state".to_string());
-        }
-        body(inst)
-    }));
-    match result {
-        Ok(Ok(status)) => status,
-        Ok(Err(msg)) => inst.fail(func, &msg),
-        Err(_) => inst.fail(func, "internal error (panic caught)"),
-    }
-}
-
-/// A mutable slice from a C array, or an error naming the argument.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [T], String> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if p.is_null() {
-        return Err(format!("{what} is a null pointer"));
-    }
-    // SAFETY: the host passes an array of n elements.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], String> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if p.is_null() {
-        return Err(format!("{what} is a null pointer"));
-    }
-    // SAFETY: the host passes an array of n elements.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, String> {
-    if p.is_null() {
-        return Err(format!("{what} is a null pointer"));
-    }
-    // SAFETY: non-null pointer to a host-owned T.
-    Ok(unsafe { &mut *p })
-}
-
-/// The snapshot behind an `fmi2FMUstate`.
-unsafe fn snapshot_ref<'a>(s: fmi2FMUstate) -> Result<&'a mut Snapshot, String> {
-    if s.is_null() || (s as usize) % std::mem::align_of::<Snapshot>() != 0 {
-        return Err("FMUstate is null or not an FMU state of this FMU".into());
-    }
-    // SAFETY: the host passes a state returned by fmi2GetFMUstate/fmi2DeSerializeFMUstate.
-    let snap = unsafe { &mut *(s as *mut Snapshot) };
-    if snap.magic != STATE_MAGIC {
-        return Err("FMUstate is not a live FMU state of this FMU (freed, or foreign)".into());
-    }
-    Ok(snap)
-}
 
 /// The local directory of a resource location URI (`file:///dir`, `file:/dir`,
 /// `file://localhost/dir`, or a plain path), percent-decoded.
@@ -339,6 +125,12 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
     String::from_utf8(out).map(PathBuf::from).map_err(|_| format!("resource location {uri:?}: not UTF-8 after decoding"))
 }
 
+
+/// The instance frame ([`instance::entry`]) for an FMI 2 function.
+fn entry(c: fmi2Component, func: &'static str, api: Api, allowed: u32, body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
+    instance::entry(c, Version::Fmi2, func, api, allowed, body)
+}
+
 // ---------------------------------------------------------------------------------------
 // Common functions
 // ---------------------------------------------------------------------------------------
@@ -356,27 +148,10 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: size_t, categories: *const fmi2String) -> fmi2Status {
     entry(c, "fmi2SetDebugLogging", Api::Both, ALL, |inst| {
-        let cats = unsafe { slice(categories, nCategories, "categories") }?;
-        for &cat in cats {
-            if cat.is_null() {
-                return Err("a category is a null pointer".into());
-            }
-            let name = unsafe { CStr::from_ptr(cat) }.to_string_lossy();
-            if !["logStatusError", "logCalls"].contains(&name.as_ref()) {
-                return Err(format!("unknown log category {name:?}"));
-            }
-        }
+        instance::check_categories(unsafe { slice(categories, nCategories, "categories") }?)?;
         inst.logging_on = loggingOn != fmi2False;
         Ok(fmi2OK)
     })
-}
-
-fn c_str_arg(p: fmi2String, what: &str) -> Result<String, String> {
-    if p.is_null() {
-        return Err(format!("{what} is a null pointer"));
-    }
-    // SAFETY: a non-null C string from the host.
-    Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
 #[unsafe(no_mangle)]
@@ -390,82 +165,45 @@ pub unsafe extern "C" fn fmi2Instantiate(
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let _ = visible;
+    // SAFETY: a non-null callback struct from the host.
     let callbacks = if functions.is_null() { None } else { Some(unsafe { *functions }) };
     let (logger, env) = callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.componentEnvironment));
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Box<Instance>, (CString, String)> {
-        let name = c_str_arg(instanceName, "instanceName").map_err(|e| (CString::from(c"?"), e))?;
-        let cname = CString::new(name.clone()).unwrap_or_default();
-        let err = |e: String| (cname.clone(), e);
-        if callbacks.is_none() {
-            return Err(err("functions (the callback struct) is a null pointer".into()));
+    let log: instance::LogFn = Box::new(move |name: &CStr, status, category: &CStr, msg: &str| {
+        let Some(logger) = logger else { return };
+        let msg = CString::new(msg.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the host promised a valid logger; every pointer is a live C string. The
+        // format is "%s" with the message as its one argument.
+        unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
+    });
+    let resources = if callbacks.is_none() {
+        Err("functions (the callback struct) is a null pointer".to_string())
+    } else {
+        instance::c_str_arg(fmuResourceLocation, "fmuResourceLocation").and_then(|l| resource_path(&l))
+    };
+    let co_simulation = match fmuType {
+        fmi2ModelExchange => false,
+        fmi2CoSimulation => true,
+        other => {
+            let name = instance::c_str_arg(instanceName, "instanceName").unwrap_or_else(|_| "?".into());
+            let cname = CString::new(name).unwrap_or_default();
+            log(&cname, fmi2Error, c"logStatusError", &format!("fmi2Instantiate: fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+            return std::ptr::null_mut();
         }
-        let co_simulation = match fmuType {
-            fmi2ModelExchange => false,
-            fmi2CoSimulation => true,
-            other => return Err(err(format!("fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))),
-        };
-        let guid = c_str_arg(fmuGUID, "fmuGUID").map_err(err)?;
-        let location = c_str_arg(fmuResourceLocation, "fmuResourceLocation").map_err(err)?;
-        let dir = resource_path(&location).map_err(err)?;
-        let expected = resources::guid(&dir).map_err(err)?;
-        if guid != expected {
-            return Err(err(format!("fmuGUID {guid} does not match the resources at {} ({expected})", dir.display())));
-        }
-        let body = resources::load_body(&dir).map_err(err)?;
-        let model = Model::new(&body).map_err(err)?;
-        Ok(Box::new(Instance {
-            magic: MAGIC,
-            name: cname.clone(),
-            co_simulation,
-            state: State::Instantiated,
-            logger,
-            environment: env,
-            logging_on: loggingOn != fmi2False,
-            model,
-            last_successful_time: 0.0,
-            last_step_status: fmi2OK,
-        }))
-    }));
-    match result {
-        Ok(Ok(inst)) => Box::into_raw(inst) as fmi2Component,
-        Ok(Err((name, msg))) => {
-            log_with(logger, env, &name, fmi2Error, c"logStatusError", &format!("fmi2Instantiate: {msg}"));
-            std::ptr::null_mut()
-        }
-        Err(_) => {
-            log_with(logger, env, c"?", fmi2Error, c"logStatusError", "fmi2Instantiate: internal error (panic caught)");
-            std::ptr::null_mut()
-        }
-    }
+    };
+    instance::instantiate(Version::Fmi2, instanceName, fmuGUID, resources, co_simulation, loggingOn != fmi2False, log)
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // SAFETY: see `instance`; a null or dead handle is ignored.
-    if let Some(inst) = unsafe { instance(c) } {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            inst.log_call("fmi2FreeInstance");
-            inst.magic = DEAD;
-            // SAFETY: the handle came from Box::into_raw in fmi2Instantiate.
-            drop(unsafe { Box::from_raw(c as *mut Instance) });
-        }));
-    }
+    instance::free(c, Version::Fmi2);
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status {
     entry(c, "fmi2SetupExperiment", Api::Both, INST, |inst| {
-        if toleranceDefined != fmi2False && !(tolerance > 0.0 && tolerance.is_finite()) {
-            return Err(format!("tolerance {tolerance} is not a positive number"));
-        }
-        if !startTime.is_finite() {
-            return Err(format!("startTime {startTime} is not finite"));
-        }
-        if stopTimeDefined != fmi2False && !(stopTime >= startTime) {
-            return Err(format!("stopTime {stopTime} is before startTime {startTime}"));
-        }
-        inst.model.set_time(startTime);
-        inst.last_successful_time = startTime;
+        let tol = (toleranceDefined != fmi2False).then_some(tolerance);
+        let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
+        instance::setup_experiment(inst, tol, startTime, stop)?;
         Ok(fmi2OK)
     })
 }
@@ -500,10 +238,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     entry(c, "fmi2Reset", Api::Both, ALL, |inst| {
-        inst.model.reset();
-        inst.last_successful_time = 0.0;
-        inst.last_step_status = fmi2OK;
-        inst.state = State::Instantiated;
+        inst.reset();
         Ok(fmi2OK)
     })
 }
@@ -558,37 +293,17 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Real) -> fmi2Status {
-    entry(c, "fmi2SetReal", Api::Both, INST | INIT | EVENT | CONT | STEP, |inst| {
+    entry(c, "fmi2SetReal", Api::Both, SETTABLE, |inst| {
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
         let vals = unsafe { slice(value, nvr, "value") }?;
-        let before_start = matches!(inst.state, State::Instantiated | State::InitializationMode);
-        // Check every pair first, so that a rejected call changes nothing.
-        let mut starts = false;
-        for (&r, &v) in vrs.iter().zip(vals) {
-            let var = inst.model.variable(r).ok_or_else(|| format!("unknown value reference {r}"))?;
-            match var.causality {
-                Causality::Input => {}
-                Causality::Parameter if before_start => starts |= matches!(var.slot, Slot::Parameter(p) if p < inst.model.n_states()),
-                Causality::Parameter => return Err(format!("{} is a fixed parameter: settable only before initialization ends", var.name)),
-                _ => return Err(format!("{} is not settable (causality {:?})", var.name, var.causality)),
-            }
-            if !v.is_finite() {
-                return Err(format!("{} = {v}: not a finite number", var.name));
-            }
-        }
-        for (&r, &v) in vrs.iter().zip(vals) {
-            inst.model.set_real(r, v)?;
-        }
-        if starts {
-            inst.model.apply_start_values();
-        }
+        instance::set_reals(inst, vrs, vals)?;
         Ok(fmi2OK)
     })
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Integer) -> fmi2Status {
-    entry(c, "fmi2SetInteger", Api::Both, INST | INIT | EVENT | CONT | STEP, |_| {
+    entry(c, "fmi2SetInteger", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("Integer", vr, nvr)
     })
@@ -596,7 +311,7 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Boolean) -> fmi2Status {
-    entry(c, "fmi2SetBoolean", Api::Both, INST | INIT | EVENT | CONT | STEP, |_| {
+    entry(c, "fmi2SetBoolean", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("Boolean", vr, nvr)
     })
@@ -604,7 +319,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2String) -> fmi2Status {
-    entry(c, "fmi2SetString", Api::Both, INST | INIT | EVENT | CONT | STEP, |_| {
+    entry(c, "fmi2SetString", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("String", vr, nvr)
     })
@@ -617,14 +332,7 @@ pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueRef
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     entry(c, "fmi2GetFMUstate", Api::Both, ALL & !ERR, |inst| {
-        let slot = unsafe { out_ptr(FMUstate, "FMUstate") }?;
-        let snap = inst.snapshot();
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
-        } else {
-            // Reuse the state the host passed back (FMI 2.0 §2.1.8).
-            *unsafe { snapshot_ref(*slot) }? = snap;
-        }
+        unsafe { instance::get_fmu_state(inst, FMUstate) }?;
         Ok(fmi2OK)
     })
 }
@@ -632,10 +340,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     entry(c, "fmi2SetFMUstate", Api::Both, ALL, |inst| {
-        let snap = unsafe { snapshot_ref(FMUstate) }?;
-        inst.model.restore(&snap.model)?;
-        inst.state = snap.machine;
-        inst.last_successful_time = snap.last_successful_time;
+        unsafe { instance::set_fmu_state(inst, FMUstate) }?;
         Ok(fmi2OK)
     })
 }
@@ -643,15 +348,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     entry(c, "fmi2FreeFMUstate", Api::Both, ALL, |_| {
-        let slot = unsafe { out_ptr(FMUstate, "FMUstate") }?;
-        if slot.is_null() {
-            return Ok(fmi2OK); // already freed: the pointer was set to NULL
-        }
-        let snap = unsafe { snapshot_ref(*slot) }?;
-        snap.magic = DEAD;
-        // SAFETY: the state came from Box::into_raw in fmi2GetFMUstate/DeSerializeFMUstate.
-        drop(unsafe { Box::from_raw(*slot as *mut Snapshot) });
-        *slot = std::ptr::null_mut();
+        unsafe { instance::free_fmu_state(FMUstate) }?;
         Ok(fmi2OK)
     })
 }
@@ -659,8 +356,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut size_t) -> fmi2Status {
     entry(c, "fmi2SerializedFMUstateSize", Api::Both, ALL, |_| {
-        let snap = unsafe { snapshot_ref(FMUstate) }?;
-        *unsafe { out_ptr(size, "size") }? = snap.to_bytes().len();
+        *unsafe { out_ptr(size, "size") }? = unsafe { instance::serialized_size(FMUstate) }?;
         Ok(fmi2OK)
     })
 }
@@ -668,12 +364,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: size_t) -> fmi2Status {
     entry(c, "fmi2SerializeFMUstate", Api::Both, ALL, |_| {
-        let bytes = unsafe { snapshot_ref(FMUstate) }?.to_bytes();
-        if size != bytes.len() {
-            return Err(format!("size {size} differs from fmi2SerializedFMUstateSize ({})", bytes.len()));
-        }
-        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
-        out.copy_from_slice(&bytes);
+        unsafe { instance::serialize(FMUstate, serializedState as *mut u8, size) }?;
         Ok(fmi2OK)
     })
 }
@@ -681,20 +372,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2F
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: size_t, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     entry(c, "fmi2DeSerializeFMUstate", Api::Both, ALL, |inst| {
-        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-        let slot = unsafe { out_ptr(FMUstate, "FMUstate") }?;
-        if bytes.len() < 9 {
-            return Err(format!("serialized FMU state of {} bytes is too short", bytes.len()));
-        }
-        let machine = State::from_u8(bytes[0]).ok_or("serialized FMU state: bad machine state")?;
-        let last = f64::from_le_bytes(bytes[1..9].try_into().map_err(|_| "serialized FMU state: truncated")?);
-        let model = ModelState::from_bytes(&bytes[9..], inst.model.layout())?;
-        let snap = Snapshot { magic: STATE_MAGIC, machine, last_successful_time: last, model };
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
-        } else {
-            *unsafe { snapshot_ref(*slot) }? = snap;
-        }
+        unsafe { instance::deserialize(inst, serializedState as *const u8, size, FMUstate) }?;
         Ok(fmi2OK)
     })
 }
@@ -779,13 +457,6 @@ pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2St
     })
 }
 
-fn check_nx(inst: &Instance, nx: size_t) -> Result<(), String> {
-    if nx != inst.model.n_states() {
-        return Err(format!("nx = {nx}, but the model has {} continuous states", inst.model.n_states()));
-    }
-    Ok(())
-}
-
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: size_t) -> fmi2Status {
     entry(c, "fmi2SetContinuousStates", Api::ModelExchange, CONT, |inst| {
@@ -860,31 +531,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *con
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    entry(c, "fmi2DoStep", Api::CoSimulation, STEP, |inst| {
-        let (t, h) = (currentCommunicationPoint, communicationStepSize);
-        if !t.is_finite() || !(h >= 0.0) || !h.is_finite() {
-            return Err(format!("currentCommunicationPoint {t} / communicationStepSize {h} must be finite, the step non-negative"));
-        }
-        let now = inst.model.time();
-        if (t - now).abs() > 1e-9 * now.abs().max(1.0) {
-            return Err(format!("currentCommunicationPoint {t} differs from the instance time {now}"));
-        }
-        inst.model.set_time(t);
-        match inst.model.do_step(h) {
-            Ok(()) => {
-                inst.last_successful_time = t + h;
-                inst.last_step_status = fmi2OK;
-                Ok(fmi2OK)
-            }
-            Err(msg) => {
-                inst.log_error(&format!("fmi2DoStep: step from {t} by {h} discarded: {msg}"));
-                inst.last_successful_time = t;
-                inst.last_step_status = fmi2Discard;
-                inst.state = State::StepFailed;
-                Ok(fmi2Discard)
-            }
-        }
-    })
+    entry(c, "fmi2DoStep", Api::CoSimulation, STEP, |inst| instance::do_step(inst, "fmi2DoStep", currentCommunicationPoint, communicationStepSize))
 }
 
 #[unsafe(no_mangle)]

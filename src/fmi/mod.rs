@@ -13,6 +13,7 @@ pub mod core;
 pub mod description;
 pub mod fmi2;
 pub mod host;
+pub(crate) mod instance;
 pub mod package;
 pub mod resources;
 
