@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 /// The source files that hold the crate's C ABI (add a C-library module here).
-pub const ABI_SOURCES: &[&str] = &["src/fmi/fmi2.rs"];
+pub const ABI_SOURCES: &[&str] = &["src/fmi/fmi2.rs", "src/fmi/fmi3.rs"];
 
 fn main() {
     for src in ABI_SOURCES {

@@ -60,7 +60,7 @@ fn host_drives_the_rod_fmu() {
     let (rb, _) = thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).expect("reduce");
     let lib = thermoflex::fmi::package::find_library().expect("libthermoflex.so built next to the test");
     let fmu = dir.join("rod.fmu");
-    thermoflex::fmi::package_body(&rb, &lib, "rod", &fmu).expect("package");
+    thermoflex::fmi::package_body(&rb, &lib, "rod", &fmu, thermoflex::fmi::FmiVersion::V2).expect("package");
     let unz = dir.join("unz");
     unpack(&fmu, &unz).expect("unpack");
     let mut me = ModelExchange::instantiate(&unz, "host-test").expect("instantiate");

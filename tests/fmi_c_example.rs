@@ -19,7 +19,7 @@ fn c_program_runs_the_fmu() {
     let unpacked = tmp.join("fmu");
     fmi_common::write_default_resources(&res);
     let fmu = tmp.join("t.fmu");
-    package(&res, &lib, "slider_crank_heated", &fmu).unwrap();
+    package(&res, &lib, "slider_crank_heated", &fmu, thermoflex::fmi::FmiVersion::V2).unwrap();
     zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap().extract(&unpacked).unwrap();
 
     let exe = tmp.join("fmi_c_example");

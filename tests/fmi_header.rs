@@ -1,4 +1,5 @@
-//! The committed C header is current, and the library exports every FMI 2.0 function.
+//! The committed C header is current, and the library exports every FMI 2.0 and FMI 3.0
+//! function.
 
 #[allow(dead_code)]
 #[path = "../build.rs"]
@@ -20,6 +21,30 @@ const FMI2_FUNCTIONS: [&str; 44] = [
     "fmi2GetStringStatus",
 ];
 
+/// The 75 functions of the FMI 3.0 standard (headers/fmi3Functions.h), sorted.
+const FMI3_FUNCTIONS: [&str; 75] = [
+    "fmi3ActivateModelPartition", "fmi3CompletedIntegratorStep", "fmi3DeserializeFMUState", "fmi3DoStep",
+    "fmi3EnterConfigurationMode", "fmi3EnterContinuousTimeMode", "fmi3EnterEventMode",
+    "fmi3EnterInitializationMode", "fmi3EnterStepMode", "fmi3EvaluateDiscreteStates",
+    "fmi3ExitConfigurationMode", "fmi3ExitInitializationMode", "fmi3FreeFMUState", "fmi3FreeInstance",
+    "fmi3GetAdjointDerivative", "fmi3GetBinary", "fmi3GetBoolean", "fmi3GetClock",
+    "fmi3GetContinuousStateDerivatives", "fmi3GetContinuousStates", "fmi3GetDirectionalDerivative",
+    "fmi3GetEventIndicators", "fmi3GetFMUState", "fmi3GetFloat32", "fmi3GetFloat64", "fmi3GetInt16",
+    "fmi3GetInt32", "fmi3GetInt64", "fmi3GetInt8", "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction",
+    "fmi3GetNominalsOfContinuousStates", "fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfVariableDependencies", "fmi3GetOutputDerivatives", "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction", "fmi3GetString", "fmi3GetUInt16", "fmi3GetUInt32", "fmi3GetUInt64",
+    "fmi3GetUInt8", "fmi3GetVariableDependencies", "fmi3GetVersion", "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateModelExchange", "fmi3InstantiateScheduledExecution", "fmi3Reset",
+    "fmi3SerializeFMUState", "fmi3SerializedFMUStateSize", "fmi3SetBinary", "fmi3SetBoolean", "fmi3SetClock",
+    "fmi3SetContinuousStates", "fmi3SetDebugLogging", "fmi3SetFMUState", "fmi3SetFloat32", "fmi3SetFloat64",
+    "fmi3SetInt16", "fmi3SetInt32", "fmi3SetInt64", "fmi3SetInt8", "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction", "fmi3SetShiftDecimal", "fmi3SetShiftFraction", "fmi3SetString", "fmi3SetTime",
+    "fmi3SetUInt16", "fmi3SetUInt32", "fmi3SetUInt64", "fmi3SetUInt8", "fmi3Terminate",
+    "fmi3UpdateDiscreteStates",
+
+];
+
 #[test]
 fn committed_header_is_current() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -30,17 +55,17 @@ fn committed_header_is_current() {
     let _ = std::fs::remove_file(&tmp);
     let committed = std::fs::read_to_string(dir.join("include/thermoflex.h")).expect("include/thermoflex.h exists");
     assert!(fresh == committed, "include/thermoflex.h is stale: run `cargo build` and commit it");
-    for f in FMI2_FUNCTIONS {
+    for f in FMI2_FUNCTIONS.iter().chain(&FMI3_FUNCTIONS) {
         assert!(committed.contains(&format!("{f}(")), "{f} is not declared in the header");
     }
 }
 
 #[test]
-fn library_exports_all_fmi2_functions() {
+fn library_exports_all_fmi2_and_fmi3_functions() {
     let lib = thermoflex::fmi::package::find_library().expect("libthermoflex.so next to the test binary");
     // SAFETY: loading our own cdylib (its initialisers are Rust's, side-effect free).
     let lib = unsafe { libloading::Library::new(&lib) }.expect("dlopen libthermoflex.so");
-    for f in FMI2_FUNCTIONS {
+    for f in FMI2_FUNCTIONS.iter().chain(&FMI3_FUNCTIONS) {
         // SAFETY: only the symbol's presence is checked; nothing is called.
         let sym = unsafe { lib.get::<*const ()>(f.as_bytes()) };
         assert!(sym.is_ok(), "{f} is not exported");

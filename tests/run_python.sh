@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Build the test FMU (the default scene's rod) and run the Python (fmpy + pytest) FMU tests.
+# Build the test FMUs (the default scene's rod, FMI 2.0 and FMI 3.0) and run the Python (fmpy +
+# pytest) FMU tests.
 #   tests/run_python.sh [pytest args...]
 # The virtual environment lives in target/pyvenv (created on first use; fmpy and pytest
 # from PyPI, see tests/python/requirements.txt).
@@ -17,6 +18,7 @@ if ! "$venv/bin/python" -c "import fmpy, pytest" 2>/dev/null; then
 fi
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-(cd "$repo" && cargo run -q --example make_test_fmu -- "$tmp/slider_crank_heated.fmu")
+(cd "$repo" && cargo run -q --example make_test_fmu -- "$tmp/slider_crank_heated.fmu" --fmi3 "$tmp/slider_crank_heated_fmi3.fmu")
 cd "$repo/tests/python"
-THERMOFLEX_TEST_FMU="$tmp/slider_crank_heated.fmu" "$venv/bin/python" -m pytest -q -p no:cacheprovider "$@"
+THERMOFLEX_TEST_FMU="$tmp/slider_crank_heated.fmu" THERMOFLEX_TEST_FMU3="$tmp/slider_crank_heated_fmi3.fmu" \
+    "$venv/bin/python" -m pytest -q -p no:cacheprovider "$@"

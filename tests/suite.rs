@@ -26,6 +26,7 @@ mod fe_errors;
 mod fe_heat;
 mod fe_mesh;
 mod fe_patch;
+mod fmi3_abi;
 mod fmi_abi;
 mod fmi_c_example;
 mod fmi_core;

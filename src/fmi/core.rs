@@ -19,6 +19,7 @@
 //! Value reference = index into [`Model::variables`], blocks in this order: states,
 //! derivatives, parameters, inputs, outputs. All variables are Real.
 
+use super::arrays::Arrays;
 use crate::body::{Body, Config, FreeBody, FreeInputs, ThermalInputs};
 use crate::reduction::{PatchKind, ReducedBody};
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
@@ -232,6 +233,8 @@ pub struct Model {
     t_ref: f64,
     layout: Layout,
     variables: Vec<Variable>,
+    /// The FMI 3 array view of `variables`.
+    arrays: Arrays,
     nominals: Vec<f64>,
     initial: ModelState,
     state: ModelState,
@@ -276,7 +279,8 @@ impl Model {
         }
         let mut initial = ModelState { time: 0.0, x: vec![0.0; layout.n_x()], parameters, inputs };
         initial.x = start_states(&layout, &initial.parameters);
-        Ok(Model { free, patches, t_ref, layout, variables, nominals, state: initial.clone(), initial })
+        let arrays = Arrays::of(&variables);
+        Ok(Model { free, patches, t_ref, layout, variables, arrays, nominals, state: initial.clone(), initial })
     }
 
     pub fn layout(&self) -> &Layout {
@@ -296,6 +300,14 @@ impl Model {
     }
     pub fn variable(&self, vr: u32) -> Option<&Variable> {
         self.variables.get(vr as usize)
+    }
+    /// The value reference of the variable in `slot`.
+    pub fn value_reference(&self, slot: Slot) -> Option<u32> {
+        self.variables.iter().position(|v| v.slot == slot).map(|i| i as u32)
+    }
+    /// The variables grouped into FMI 3 arrays (vectors, matrices, modal coordinates).
+    pub fn arrays(&self) -> &Arrays {
+        &self.arrays
     }
     pub fn n_states(&self) -> usize {
         self.layout.n_x()

@@ -4,7 +4,8 @@
 //! dependencies (see [`Model::derivative_deps`] and [`Model::output_deps`]).
 
 use super::MODEL_IDENTIFIER;
-use super::core::{Causality, Dep, Initial, Model, Slot, Variability};
+use super::arrays::Arrays;
+use super::core::{Causality, Dep, Initial, Model, Slot, Variability, Variable};
 use std::fmt::Write;
 
 /// Units used by the variable table, with their SI base-unit exponents (kg, m, s, K, rad).
@@ -76,40 +77,10 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let caps = r#"canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true""#;
     let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" completedIntegratorStepNotNeeded="true" {caps}/>"#);
     let _ = writeln!(w, r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" {caps}/>"#);
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for (u, [kg, m, s, kelvin, rad]) in UNITS {
-        let mut attrs = String::new();
-        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("K", kelvin), ("rad", rad)] {
-            if *e != 0 {
-                let _ = write!(attrs, r#" {k}="{e}""#);
-            }
-        }
-        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#, escape(u));
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
-    let _ = writeln!(w, "  <LogCategories>");
-    let _ = writeln!(w, r#"    <Category name="logStatusError" description="Errors: illegal calls, bad arguments, failed evaluations"/>"#);
-    let _ = writeln!(w, r#"    <Category name="logCalls" description="Every FMI function call (when debug logging is on)"/>"#);
-    let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="1" stepSize="{}"/>"#, real(model.internal_step()));
+    common_elements(w, model);
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Continuous => "continuous",
-        };
-        let initial = match v.initial {
-            Some(Initial::Exact) => r#" initial="exact""#,
-            Some(Initial::Calculated) => r#" initial="calculated""#,
-            None => "",
-        };
+        let (causality, variability, initial) = (causality(v), variability(v), initial(v));
         let _ = writeln!(
             w,
             r#"    <!-- index {} -->"#,
@@ -141,41 +112,23 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let _ = writeln!(w, "  </ModelVariables>");
 
     // Dependencies as 1-based indices, sorted and unique.
-    let deps_attr = |deps: &[Dep], initial: bool| -> String {
-        let mut idx: Vec<usize> = Vec::new();
-        for d in deps {
-            match *d {
-                Dep::State(s) if initial => idx.extend(model.start_parameters_of_state(s).into_iter().map(|p| param_index[p])),
-                Dep::State(s) => idx.push(state_index[s]),
-                Dep::Input(u) => idx.push(input_index[u]),
-                Dep::Parameter(p) if initial => idx.push(param_index[p]),
-                Dep::Parameter(_) => {}
-            }
-        }
+    let index_of_slot = |slot: Slot| match slot {
+        Slot::State(s) => state_index[s],
+        Slot::Input(u) => input_index[u],
+        Slot::Parameter(p) => param_index[p],
+        _ => 0,
+    };
+    let deps_attr = |deps: &[Slot]| -> String {
+        let mut idx: Vec<usize> = deps.iter().map(|&d| index_of_slot(d)).collect();
         idx.sort_unstable();
         idx.dedup();
         let list: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
         format!(r#" dependencies="{}""#, list.join(" "))
     };
-    let mut outputs = Vec::new();
-    let mut derivatives = Vec::new();
-    let mut initial_unknowns = Vec::new();
-    for (i, v) in vars.iter().enumerate() {
-        match v.slot {
-            Slot::Output(o) => {
-                let d = model.output_deps(o);
-                outputs.push((i + 1, deps_attr(&d, false)));
-                initial_unknowns.push((i + 1, deps_attr(&d, true)));
-            }
-            Slot::Derivative(s) => {
-                let d = model.derivative_deps(s);
-                derivatives.push((i + 1, deps_attr(&d, false)));
-                initial_unknowns.push((i + 1, deps_attr(&d, true)));
-            }
-            Slot::State(s) => initial_unknowns.push((i + 1, deps_attr(&[Dep::State(s)], true))),
-            _ => {}
-        }
-    }
+    let s = structure(model);
+    let outputs: Vec<(usize, String)> = s.outputs.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
+    let derivatives: Vec<(usize, String)> = s.derivatives.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
+    let mut initial_unknowns: Vec<(usize, String)> = s.initial_unknowns.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
     initial_unknowns.sort();
     let _ = writeln!(w, "  <ModelStructure>");
     for (tag, list) in [("Outputs", &outputs), ("Derivatives", &derivatives), ("InitialUnknowns", &initial_unknowns)] {
@@ -191,4 +144,219 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let _ = writeln!(w, "  </ModelStructure>");
     let _ = writeln!(w, "</fmiModelDescription>");
     x
+}
+
+/// The elements both versions write between the interface elements and ModelVariables:
+/// units, log categories and the default experiment.
+fn common_elements(w: &mut String, model: &Model) {
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for (u, [kg, m, s, kelvin, rad]) in UNITS {
+        let mut attrs = String::new();
+        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("K", kelvin), ("rad", rad)] {
+            if *e != 0 {
+                let _ = write!(attrs, r#" {k}="{e}""#);
+            }
+        }
+        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#, escape(u));
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+    let _ = writeln!(w, "  <LogCategories>");
+    let _ = writeln!(w, r#"    <Category name="logStatusError" description="Errors: illegal calls, bad arguments, failed evaluations"/>"#);
+    let _ = writeln!(w, r#"    <Category name="logCalls" description="Every FMI function call (when debug logging is on)"/>"#);
+    let _ = writeln!(w, "  </LogCategories>");
+    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="1" stepSize="{}"/>"#, real(model.internal_step()));
+}
+
+/// The unknowns of the ModelStructure and what each depends on, as scalar slots: outputs and
+/// state derivatives on states and inputs; initial unknowns (outputs, derivatives and the
+/// states, which are computed from their start parameters) on inputs and parameters.
+pub(crate) struct Structure {
+    pub outputs: Vec<(Slot, Vec<Slot>)>,
+    pub derivatives: Vec<(Slot, Vec<Slot>)>,
+    pub initial_unknowns: Vec<(Slot, Vec<Slot>)>,
+}
+
+/// The [`Structure`] of `model`, unknowns in variable-table order.
+pub(crate) fn structure(model: &Model) -> Structure {
+    let slots = |deps: &[Dep], initial: bool| -> Vec<Slot> {
+        let mut out = Vec::new();
+        for d in deps {
+            match *d {
+                Dep::State(s) if initial => out.extend(model.start_parameters_of_state(s).into_iter().map(Slot::Parameter)),
+                Dep::State(s) => out.push(Slot::State(s)),
+                Dep::Input(u) => out.push(Slot::Input(u)),
+                Dep::Parameter(p) if initial => out.push(Slot::Parameter(p)),
+                Dep::Parameter(_) => {}
+            }
+        }
+        out
+    };
+    let mut s = Structure { outputs: Vec::new(), derivatives: Vec::new(), initial_unknowns: Vec::new() };
+    for v in model.variables() {
+        match v.slot {
+            Slot::Output(o) => {
+                let d = model.output_deps(o);
+                s.outputs.push((v.slot, slots(&d, false)));
+                s.initial_unknowns.push((v.slot, slots(&d, true)));
+            }
+            Slot::Derivative(i) => {
+                let d = model.derivative_deps(i);
+                s.derivatives.push((v.slot, slots(&d, false)));
+                s.initial_unknowns.push((v.slot, slots(&d, true)));
+            }
+            Slot::State(i) => s.initial_unknowns.push((v.slot, slots(&[Dep::State(i)], true))),
+            _ => {}
+        }
+    }
+    s
+}
+
+fn causality(v: &Variable) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: &Variable) -> &'static str {
+    match v.variability {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// The `initial` attribute (with its leading space), empty where FMI forbids it.
+fn initial(v: &Variable) -> &'static str {
+    match v.initial {
+        Some(Initial::Exact) => r#" initial="exact""#,
+        Some(Initial::Calculated) => r#" initial="calculated""#,
+        None => "",
+    }
+}
+
+/// The FMI 3.0 `modelDescription.xml` of `model` with instantiation token `token`: the same
+/// variables as [`model_description`], grouped into arrays ([`Arrays`]) and typed
+/// `Float64`, plus the independent variable `time`. An array's `nominal` is the smallest of
+/// its elements' (FMI 3 has one nominal per variable; `fmi3GetNominalsOfContinuousStates`
+/// returns each element's own).
+pub fn model_description_3(model: &Model, token: &str, name: &str, description: &str) -> String {
+    let vars = model.variables();
+    let arrays = Arrays::of(vars);
+    let vr_of_slot = |slot: Slot| -> u32 {
+        let scalar = vars.iter().position(|v| v.slot == slot).unwrap_or(0) as u32;
+        arrays.containing(scalar).map_or(scalar, |a| a.value_reference)
+    };
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" generationTool="thermoflex {}" variableNamingConvention="structured">"#,
+        escape(name),
+        escape(token),
+        escape(description),
+        env!("CARGO_PKG_VERSION")
+    );
+    let caps = r#"canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="true""#;
+    let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" {caps}/>"#);
+    let _ = writeln!(w, r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" {caps} canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>"#);
+    common_elements(w, model);
+    let _ = writeln!(w, "  <ModelVariables>");
+    let _ = writeln!(
+        w,
+        r#"    <Float64 name="time" valueReference="{}" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#,
+        arrays.time_value_reference
+    );
+    for a in &arrays.variables {
+        let elems = &vars[a.first as usize..a.first as usize + a.len];
+        let v = &elems[0];
+        let mut attrs = format!(
+            r#"name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}"#,
+            escape(&a.name),
+            a.value_reference,
+            escape(&array_description(elems)),
+            causality(v),
+            variability(v),
+            initial(v)
+        );
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, escape(u));
+        }
+        if v.start.is_some() {
+            let starts: Vec<String> = elems.iter().map(|e| real(e.start.unwrap_or(0.0))).collect();
+            let _ = write!(attrs, r#" start="{}""#, starts.join(" "));
+        }
+        if let Some(n) = elems.iter().filter_map(|e| e.nominal).reduce(f64::min) {
+            let _ = write!(attrs, r#" nominal="{}""#, real(n));
+        }
+        if let Slot::Derivative(s) = v.slot {
+            let _ = write!(attrs, r#" derivative="{}""#, vr_of_slot(Slot::State(s)));
+        }
+        if a.dims.is_empty() {
+            let _ = writeln!(w, "    <Float64 {attrs}/>");
+        } else {
+            let _ = writeln!(w, "    <Float64 {attrs}>");
+            for d in &a.dims {
+                let _ = writeln!(w, r#"      <Dimension start="{d}"/>"#);
+            }
+            let _ = writeln!(w, "    </Float64>");
+        }
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    // One entry per array variable: its elements' dependencies, merged, as array references.
+    let s = structure(model);
+    let merged = |list: &[(Slot, Vec<Slot>)]| -> Vec<(u32, Vec<u32>)> {
+        let mut out: Vec<(u32, Vec<u32>)> = Vec::new();
+        for (u, deps) in list {
+            let vr = vr_of_slot(*u);
+            if out.last().is_none_or(|(last, _)| *last != vr) {
+                out.push((vr, Vec::new()));
+            }
+            if let Some((_, d)) = out.last_mut() {
+                d.extend(deps.iter().map(|&x| vr_of_slot(x)));
+            }
+        }
+        for (_, d) in &mut out {
+            d.sort_unstable();
+            d.dedup();
+        }
+        out
+    };
+    let _ = writeln!(w, "  <ModelStructure>");
+    for (tag, list) in [("Output", &s.outputs), ("ContinuousStateDerivative", &s.derivatives), ("InitialUnknown", &s.initial_unknowns)] {
+        let mut entries = merged(list);
+        entries.sort_by_key(|e| e.0);
+        for (vr, deps) in entries {
+            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+            let _ = writeln!(w, r#"    <{tag} valueReference="{vr}" dependencies="{}"/>"#, list.join(" "));
+        }
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+/// The description of an array: what its elements' descriptions have in common (they differ
+/// only in the element index, e.g. "frame origin R, global axis 1/2/3").
+fn array_description(elems: &[Variable]) -> String {
+    let first = &elems[0].description;
+    if elems.len() == 1 {
+        return first.clone();
+    }
+    let mut prefix: &str = first;
+    for e in &elems[1..] {
+        let n = prefix.char_indices().zip(e.description.chars()).take_while(|((_, a), b)| a == b).last().map_or(0, |((i, c), _)| i + c.len_utf8());
+        prefix = &prefix[..n];
+    }
+    let trim = |s: &str| s.trim_end_matches(|c: char| c.is_whitespace() || ",_([".contains(c)).to_string();
+    let common = trim(prefix);
+    let common = common.strip_suffix(", row").map(trim).unwrap_or(common);
+    match common.strip_suffix(" axis") {
+        Some(head) => format!("{head} axes"),
+        None => common,
+    }
 }

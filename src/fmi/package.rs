@@ -1,10 +1,11 @@
-//! Writes a standard FMI 2.0 `.fmu` archive: `modelDescription.xml`,
-//! `binaries/linux64/thermoflex.so`, `resources/` (the reduced body file) and a short
-//! `documentation/index.html`.
+//! Writes a standard `.fmu` archive, FMI 2.0 or FMI 3.0: `modelDescription.xml`, the library
+//! (`binaries/linux64/thermoflex.so` for FMI 2, `binaries/x86_64-linux/thermoflex.so` for
+//! FMI 3; the one library exports both function sets), `resources/` (the reduced body file)
+//! and a short `documentation/index.html`.
 
 use super::core::Model;
-use super::description::{escape, model_description};
-use super::{FmiError, MODEL_IDENTIFIER, resources};
+use super::description::{escape, model_description, model_description_3};
+use super::{FmiError, FmiVersion, MODEL_IDENTIFIER, resources};
 use crate::reduction::{ReducedBody, file};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -12,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// Package an FMU at `out` from the body file in `resources_dir` (and any other files
 /// there) and the cdylib `library` (the `libthermoflex.so` built by cargo, see
 /// [`find_library`]). `name` is the modelName. Returns the model description written.
-pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
+pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
@@ -29,24 +30,24 @@ pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path) -> 
         res.push((p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), bytes));
     }
     let body = resources::load_body(resources_dir).map_err(FmiError::Body)?;
-    write_fmu(&body, &res, library, name, out)
+    write_fmu(&body, &res, library, name, out, version)
 }
 
 /// Package an FMU at `out` for the reduced body `body` (stored as `resources/body.tfbody`);
 /// see [`package`]. Returns the model description written.
-pub fn package_body(body: &ReducedBody, library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
+pub fn package_body(body: &ReducedBody, library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
     let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
-    write_fmu(body, &res, library, name, out)
+    write_fmu(body, &res, library, name, out, version)
 }
 
 /// The `modelDescription.xml` of the FMU [`package_body`] writes for `body`.
-pub fn model_description_of(body: &ReducedBody, name: &str) -> Result<String, FmiError> {
+pub fn model_description_of(body: &ReducedBody, name: &str, version: FmiVersion) -> Result<String, FmiError> {
     let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
-    Ok(describe(body, &res, name)?.0)
+    Ok(describe(body, &res, name, version)?.0)
 }
 
 /// Model description and documentation summary for `body` with resources `res`.
-fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str) -> Result<(String, String), FmiError> {
+fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str, version: FmiVersion) -> Result<(String, String), FmiError> {
     let model = Model::new(body).map_err(FmiError::Body)?;
     let guid = resources::guid_of(res);
     let l = model.layout();
@@ -58,11 +59,15 @@ fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str) -> Result
         l.n_patches,
         l.n_x()
     );
-    Ok((model_description(&model, &guid, name, &summary), summary))
+    let xml = match version {
+        FmiVersion::V2 => model_description(&model, &guid, name, &summary),
+        FmiVersion::V3 => model_description_3(&model, &guid, name, &summary),
+    };
+    Ok((xml, summary))
 }
 
-fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name: &str, out: &Path) -> Result<String, FmiError> {
-    let (xml, summary) = describe(body, res, name)?;
+fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
+    let (xml, summary) = describe(body, res, name, version)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
@@ -71,9 +76,9 @@ fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name
     let lib = std::fs::read(library).map_err(io(library))?;
     let mut files: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &lib),
+        (format!("binaries/{}/{MODEL_IDENTIFIER}.so", version.platform()), &lib),
     ];
-    let doc = documentation(name, &summary);
+    let doc = documentation(name, &summary, version);
     files.push(("documentation/index.html".into(), doc.as_bytes()));
     for (file, bytes) in res {
         files.push((format!("resources/{file}"), bytes));
@@ -97,10 +102,10 @@ pub fn find_library() -> Option<PathBuf> {
     exe.ancestors().skip(1).take(3).map(|d| d.join(&file)).find(|p| p.is_file())
 }
 
-fn documentation(name: &str, summary: &str) -> String {
+fn documentation(name: &str, summary: &str, version: FmiVersion) -> String {
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{n}</title></head><body>\n<h1>{n}</h1>\n<p>{s}.</p>\n\
-<p>A thermoflex FMU (FMI 2.0, Model Exchange and Co-Simulation): a free body in the floating frame of reference. \
+<p>A thermoflex FMU (FMI {v}, Model Exchange and Co-Simulation): a free body in the floating frame of reference. \
 States: frame position <code>R</code>, Euler parameters <code>theta</code>, structural coordinates <code>p_f</code>, their velocities, and the thermal states <code>z</code>. \
 Inputs: force and moment (global axes) at each marker; per thermal patch its prescribed temperature, heat flux or ambient temperature (absolute K, W/m2). \
 Outputs: position, velocity, rotation matrix and angular velocity of each marker, the mid-span deflection, the elongation, the maximum and mean temperature; \
@@ -108,6 +113,7 @@ no output depends on a force or moment input (no direct feedthrough); through th
 and the Co-Simulation internal step <code>solver.step</code> (2-stage L-stable SDIRK, the last internal step shortened to land on the communication point).</p>\n\
 </body></html>\n",
         n = escape(name),
-        s = escape(summary)
+        s = escape(summary),
+        v = version.number()
     )
 }

@@ -1,5 +1,6 @@
-"""Shared fixtures for the FMU tests: the test FMU (the default scene's rod, built by
-`cargo run --example make_test_fmu`, or given by THERMOFLEX_TEST_FMU) and its extraction."""
+"""Shared fixtures for the FMU tests: the test FMUs (the default scene's rod as FMI 2.0 and
+FMI 3.0, built by `cargo run --example make_test_fmu`, or given by THERMOFLEX_TEST_FMU and
+THERMOFLEX_TEST_FMU3) and their extraction."""
 
 import os
 import pathlib
@@ -17,13 +18,26 @@ LENGTH = 0.30
 
 
 @pytest.fixture(scope="session")
-def fmu_path(tmp_path_factory):
-    given = os.environ.get("THERMOFLEX_TEST_FMU")
-    if given:
+def built_fmus(tmp_path_factory):
+    """(FMI 2 path, FMI 3 path): from the environment, or built here with one reduction."""
+    given = os.environ.get("THERMOFLEX_TEST_FMU"), os.environ.get("THERMOFLEX_TEST_FMU3")
+    if all(given):
         return given
-    out = tmp_path_factory.mktemp("fmu") / "slider_crank_heated.fmu"
-    subprocess.run(["cargo", "run", "-q", "--example", "make_test_fmu", "--", str(out)], cwd=REPO, check=True)
-    return str(out)
+    d = tmp_path_factory.mktemp("fmu")
+    out2, out3 = d / "slider_crank_heated.fmu", d / "slider_crank_heated_fmi3.fmu"
+    subprocess.run(["cargo", "run", "-q", "--example", "make_test_fmu", "--", str(out2), "--fmi3", str(out3)],
+                   cwd=REPO, check=True)
+    return str(out2), str(out3)
+
+
+@pytest.fixture(scope="session")
+def fmu_path(built_fmus):
+    return built_fmus[0]
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(built_fmus):
+    return built_fmus[1]
 
 
 @pytest.fixture(scope="session")

@@ -424,7 +424,7 @@ fn scene_fmu(args: &Args, out: &Path, scene: &Scene, rb: &ReducedBody) -> Result
     let path = out.join(format!("{}.fmu", scene.name));
     let library = thermoflex::fmi::package::find_library()
         .ok_or("libthermoflex.so not found next to the thermoflex executable (build the crate's cdylib: cargo build)")?;
-    thermoflex::fmi::package_body(rb, &library, &scene.name, &path).map_err(|e| e.to_string())?;
+    thermoflex::fmi::package_body(rb, &library, &scene.name, &path, thermoflex::fmi::FmiVersion::V2).map_err(|e| e.to_string())?;
     Ok(path)
 }
 

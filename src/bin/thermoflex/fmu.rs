@@ -1,5 +1,6 @@
 //! `thermoflex fmu [SCENE] -o X.fmu`: reduce the scene (or load `--body FILE`) and package
-//! it as an FMI 2.0 FMU (Model Exchange and Co-Simulation); `--write-model-description F`
+//! it as an FMI 2.0 FMU, or with `--fmi-version 3` an FMI 3.0 FMU (Model Exchange and
+//! Co-Simulation in either); `--write-model-description F`
 //! also writes the generated `modelDescription.xml` to F (how `modelDescription/` in the
 //! repository is regenerated).
 
@@ -24,6 +25,17 @@ pub struct Args {
     /// Also write the model description to this file.
     #[arg(long)]
     write_model_description: Option<PathBuf>,
+    /// FMI version of the FMU: 2 (FMI 2.0) or 3 (FMI 3.0).
+    #[arg(long, default_value = "2", value_parser = parse_version)]
+    fmi_version: fmi::FmiVersion,
+}
+
+fn parse_version(s: &str) -> Result<fmi::FmiVersion, String> {
+    match s {
+        "2" | "2.0" => Ok(fmi::FmiVersion::V2),
+        "3" | "3.0" => Ok(fmi::FmiVersion::V3),
+        other => Err(format!("FMI version {other:?}: give 2 or 3")),
+    }
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -38,15 +50,16 @@ pub fn run(args: Args) -> Result<(), String> {
             return Err("libthermoflex.so was not found next to the executable (build it with `cargo build`) — pass it with --library".into());
         }
     };
-    let xml = fmi::package_body(&body, &library, &scene.name, &args.out).map_err(|e| e.to_string())?;
+    let xml = fmi::package_body(&body, &library, &scene.name, &args.out, args.fmi_version).map_err(|e| e.to_string())?;
     if let Some(p) = &args.write_model_description {
         std::fs::write(p, &xml).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote {}", p.display());
     }
     println!(
-        "thermoflex fmu: {} → {} ({} structural coordinates, {} thermal coordinates, library {})",
+        "thermoflex fmu: {} → {} (FMI {}, {} structural coordinates, {} thermal coordinates, library {})",
         scene.name,
         args.out.display(),
+        args.fmi_version.number(),
         body.n_f,
         body.n_t,
         library.display()
