@@ -704,7 +704,7 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction(instance: fmi3Instance, valueRe
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetShiftDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, shifts: *mut fmi3Float64) -> fmi3Status {
-    let _ = (shifts);
+    let _ = shifts;
     no_clocks(instance, "fmi3GetShiftDecimal", valueReferences, nValueReferences)
 }
 
@@ -716,7 +716,7 @@ pub unsafe extern "C" fn fmi3GetShiftFraction(instance: fmi3Instance, valueRefer
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetIntervalDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, intervals: *const fmi3Float64) -> fmi3Status {
-    let _ = (intervals);
+    let _ = intervals;
     no_clocks(instance, "fmi3SetIntervalDecimal", valueReferences, nValueReferences)
 }
 
@@ -728,7 +728,7 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction(instance: fmi3Instance, valueRe
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetShiftDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, shifts: *const fmi3Float64) -> fmi3Status {
-    let _ = (shifts);
+    let _ = shifts;
     no_clocks(instance, "fmi3SetShiftDecimal", valueReferences, nValueReferences)
 }
 
