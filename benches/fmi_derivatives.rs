@@ -1,7 +1,9 @@
 //! Cost of the FMI unit on the default scene's rod (47 states): one
 //! `fmi2SetContinuousStates` + `fmi2GetDerivatives` (the call pair a Model Exchange host makes
 //! per right-hand side), one `fmi2GetReal` of all outputs, and one `fmi2Instantiate` (load and
-//! check the reduced body from `resources/`, build the model) + `fmi2FreeInstance`.
+//! check the reduced body from `resources/`, build the model) + `fmi2FreeInstance`; and the
+//! FMI 3 pair `fmi3SetContinuousStates` + `fmi3GetContinuousStateDerivatives` on the same
+//! state (the same model core behind the other signatures).
 //! Run: `cargo bench --bench fmi_derivatives`.
 
 #[path = "../tests/fmi_common/mod.rs"]
@@ -12,6 +14,7 @@ use std::ffi::CString;
 use std::hint::black_box;
 use std::ptr::null_mut;
 use thermoflex::fmi::fmi2::*;
+use thermoflex::fmi::fmi3;
 
 fn bench(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("thermoflex-bench-fmi-{}", std::process::id()));
@@ -53,6 +56,23 @@ fn bench(c: &mut Criterion) {
         })
     });
     unsafe { fmi2FreeInstance(me) };
+    let path = CString::new(format!("{}/", dir.display())).unwrap();
+    let me3 = unsafe { fmi3::fmi3InstantiateModelExchange(c"bench3".as_ptr(), guid.as_ptr(), path.as_ptr(), false, false, null_mut(), None) };
+    assert!(!me3.is_null());
+    unsafe {
+        assert_eq!(fmi3::fmi3EnterInitializationMode(me3, false, 0.0, 0.0, false, 0.0), fmi3::fmi3OK);
+        assert_eq!(fmi3::fmi3ExitInitializationMode(me3), fmi3::fmi3OK);
+        assert_eq!(fmi3::fmi3EnterContinuousTimeMode(me3), fmi3::fmi3OK);
+        assert_eq!(fmi3::fmi3SetFloat64(me3, &hot, 1, &400.0, 1), fmi3::fmi3OK);
+    }
+    c.bench_function("fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives (default rod, 47 states)", |b| {
+        b.iter(|| unsafe {
+            fmi3::fmi3SetContinuousStates(me3, black_box(x.as_ptr()), n);
+            assert_eq!(fmi3::fmi3GetContinuousStateDerivatives(me3, dx.as_mut_ptr(), n), fmi3::fmi3OK);
+            black_box(dx[n - 1])
+        })
+    });
+    unsafe { fmi3::fmi3FreeInstance(me3) };
     let mut g = c.benchmark_group("instantiate");
     g.sample_size(10);
     g.bench_function("fmi2Instantiate + fmi2FreeInstance (default rod, 1.3 MB body file)", |b| {
