@@ -282,8 +282,9 @@ fn thirty_revolutions_bounded_energy_and_drift() {
 }
 
 #[test]
-#[ignore = "long: 1,000 revolutions = 200,000 steps, ~8 min in the dev profile on this machine"]
 fn thousand_revolutions_bounded_energy_and_drift() {
+    // 200,000 steps: about 19 s in the dev profile with the structural tangent (it took
+    // about 8 min with the finite-difference iteration matrix).
     long_run(1000);
 }
 

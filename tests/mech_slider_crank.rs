@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 use thermoflex::body::RigidBody;
 use thermoflex::mechanism::{Mechanism, ROD, SLIDER, slider_crank};
-use thermoflex::solver::{GeneralizedAlpha, SolverError, SolverOptions};
+use thermoflex::solver::{GeneralizedAlpha, SolverError, SolverOptions, Tangent};
 
 const PERIOD: f64 = 2.0 * PI / OMEGA;
 
@@ -199,13 +199,14 @@ fn impossible_geometry_is_an_error() {
 }
 
 #[test]
-fn stiff_structural_coordinates_need_and_get_the_fd_stiffness() {
+fn stiff_structural_coordinates_need_and_get_the_structural_tangent() {
     // A synthetic 14-coordinate rod with modes from 1 to 40 kHz at h = 1e-4 s (ω h up to 25):
-    // with K_t in the iteration matrix (the default when n_f > 0) Newton converges in a few
-    // iterations and the slider stays on the closed form (the modal coordinates only move
-    // the marker by Φ p ≪ 1e-6 m here, since nothing excites them but the coupling
-    // through marker 1); without it the modified Newton iteration diverges and the solver
-    // reports a Newton failure instead of returning garbage.
+    // with K_t in the iteration matrix (the structural tangent, the default when n_f > 0,
+    // or the finite-difference one) Newton converges in a few iterations and the slider
+    // stays on the closed form (the modal coordinates only move the marker by Φ p ≪ 1e-6 m
+    // here, since nothing excites them but the coupling through marker 1); without it the
+    // modified Newton iteration diverges and the solver reports a Newton failure instead of
+    // returning garbage.
     let rod = || ModalRod::new((0..14).map(|k| 2.0 * PI * 1000.0 * (1.0 + 3.0 * k as f64)).collect());
     let m = slider_crank(&spec(), Box::new(rod()), Vector3::zeros()).unwrap();
     let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, SolverOptions::default()).unwrap();
@@ -215,10 +216,25 @@ fn stiff_structural_coordinates_need_and_get_the_fd_stiffness() {
     }
     let st = s.stats();
     assert!(st.iterations <= 4 * st.steps, "{st:?}");
+    assert_eq!(st.fallbacks, 0, "the structural tangent alone must do: {st:?}");
     let (phi, _) = s.constraint_residuals();
     assert!(phi.amax() < 1e-9, "Φ {:e}", phi.amax());
-    let no_fd = SolverOptions { fd_stiffness: Some(false), ..Default::default() };
-    let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, no_fd).unwrap();
+    let exact = SolverOptions { tangent: Some(Tangent::FiniteDifference), ..Default::default() };
+    let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, exact).unwrap();
+    for _ in 0..200 {
+        let st = s.step().unwrap();
+        assert!(st.iterations <= 8, "{st:?}");
+    }
+    let mass_only = SolverOptions { tangent: Some(Tangent::Mass), fallback_to_finite_difference: false, ..Default::default() };
+    let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, mass_only).unwrap();
     let failed = (0..200).any(|_| s.step().is_err());
     assert!(failed, "expected the iteration without K_t to fail at ω h = 25");
+    // With the fallback on, the same settings recover by retrying the failed steps with the
+    // finite-difference matrix, and say so.
+    let recover = SolverOptions { tangent: Some(Tangent::Mass), ..Default::default() };
+    let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, recover).unwrap();
+    for _ in 0..200 {
+        s.step().unwrap();
+    }
+    assert!(s.stats().fallbacks > 0, "{:?}", s.stats());
 }

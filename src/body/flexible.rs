@@ -635,6 +635,18 @@ impl Body for FlexibleBody {
         h
     }
 
+    fn add_structural_tangent(&self, k: f64, d: f64, out: &mut nalgebra::DMatrixViewMut<f64>) {
+        let n = self.n_f;
+        if n == 0 {
+            return;
+        }
+        let mut block = out.view_mut((6, 6), (n, n));
+        block += &self.k_ff * k;
+        if let Some(d_ff) = &self.d_ff {
+            block += d_ff * d;
+        }
+    }
+
     fn n_markers(&self) -> usize {
         self.interfaces.len()
     }

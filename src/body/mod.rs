@@ -81,6 +81,12 @@ pub trait Body: Send + Sync {
     /// Generalized forces h(q, v) over v (everything but constraint forces), with gravity
     /// `g` (global, m/s²; pass zero when the gravity effect is off).
     fn forces(&self, c: &Config, g: &Vector3<f64>) -> DVector<f64>;
+    /// Add `k` times the structural stiffness and `d` times the structural damping matrix —
+    /// the constant, analytic part of −∂h/∂q and −∂h/∂v, over the p_f block — to `out`
+    /// (this body's n_vel × n_vel block of an iteration matrix). A rigid body has neither.
+    fn add_structural_tangent(&self, k: f64, d: f64, out: &mut nalgebra::DMatrixViewMut<f64>) {
+        let _ = (k, d, out);
+    }
     /// Number of markers (interfaces).
     fn n_markers(&self) -> usize;
     /// Kinematics of marker `k`.

@@ -415,6 +415,15 @@ impl Mechanism {
         Dynamics { mass, forces }
     }
 
+    /// Add each body's structural tangent (`k` K_ff + `d` D_ff, see
+    /// [`Body::add_structural_tangent`]) to its diagonal block of the n_vel × n_vel `out`.
+    pub fn add_structural_tangent(&self, k: f64, d: f64, out: &mut DMatrix<f64>) {
+        for e in &self.bodies {
+            let n = e.body.n_vel();
+            e.body.add_structural_tangent(k, d, &mut out.view_mut((e.vel_offset, e.vel_offset), (n, n)));
+        }
+    }
+
     fn kin(&self, a: &Attach, cfg: &[Config]) -> Kin {
         match a {
             Attach::Ground(f) => Kin::ground(f),

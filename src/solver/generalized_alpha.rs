@@ -70,9 +70,13 @@ pub struct SolverOptions {
     pub atol_first_order: f64,
     /// Iterations before a step is declared failed.
     pub max_iterations: usize,
-    /// Add the finite-difference tangents C_t, K_t to the iteration matrix; `None`: only
-    /// when some body has structural coordinates (stiff elastic modes need K_t).
-    pub fd_stiffness: Option<bool>,
+    /// The tangent terms of the iteration matrix; `None`: [`Tangent::Structural`] when some
+    /// body has structural coordinates (stiff elastic modes need K_ff), else
+    /// [`Tangent::Mass`].
+    pub tangent: Option<Tangent>,
+    /// When Newton fails on a step with a matrix lacking terms ([`Tangent::Mass`] or
+    /// [`Tangent::Structural`]), retry the step once with [`Tangent::FiniteDifference`].
+    pub fallback_to_finite_difference: bool,
     /// Reuse the factorised iteration matrix across iterations and steps.
     pub reuse_jacobian: bool,
     /// Rebuild the matrix when the corrections contract by a factor θ larger than this per
@@ -89,12 +93,30 @@ impl Default for SolverOptions {
             rtol: 1e-9,
             atol_first_order: 1e-9,
             max_iterations: 20,
-            fd_stiffness: None,
+            tangent: None,
+            fallback_to_finite_difference: true,
             reuse_jacobian: true,
             refresh_contraction: 0.25,
             refresh_iterations: 4,
         }
     }
+}
+
+/// Which tangent terms the iteration matrix
+///   [M + (γ'/β') C_t + K_t/β'   Jᵀ]
+///   [J T                        0 ]
+/// carries in C_t and K_t (M, J and the SO(3) tangent operator T are always exact).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tangent {
+    /// None (C_t = K_t = 0): what rigid bodies need, the left-out terms are O(h).
+    Mass,
+    /// The bodies' structural stiffness and damping, K_t = K_ff, C_t = D_ff: analytic and
+    /// free to build (M comes with the residual). Left out: the inertia, gyroscopic and
+    /// constraint-force (geometric) tangents, small against M β' at the steps used.
+    Structural,
+    /// Finite-difference C_t, K_t of the whole mechanical residual: exact, at 2 n_vel
+    /// residual evaluations per matrix.
+    FiniteDifference,
 }
 
 /// Statistics of one step.
@@ -106,6 +128,9 @@ pub struct StepStats {
     pub jacobian_updates: usize,
     /// Last Newton correction relative to the tolerance.
     pub correction: f64,
+    /// The step was retried with the finite-difference matrix (see
+    /// [`SolverOptions::fallback_to_finite_difference`]).
+    pub fell_back: bool,
 }
 
 /// Cumulative Newton statistics.
@@ -115,6 +140,24 @@ pub struct NewtonStats {
     pub iterations: usize,
     pub jacobian_updates: usize,
     pub max_iterations_in_step: usize,
+    /// Steps retried with the finite-difference matrix.
+    pub fallbacks: usize,
+}
+
+/// A converged Newton iterate of one step (before it is committed).
+struct Iterate {
+    dq: DVector<f64>,
+    v: DVector<f64>,
+    vdot: DVector<f64>,
+    a: DVector<f64>,
+    lambda: DVector<f64>,
+    z: DVector<f64>,
+    zdot: DVector<f64>,
+    w: DVector<f64>,
+    iterations: usize,
+    updates: usize,
+    norm: f64,
+    max_theta: f64,
 }
 
 /// The generalized-α integrator over a borrowed mechanism.
@@ -127,7 +170,9 @@ pub struct GeneralizedAlpha<'m> {
     gamma: f64,
     beta: f64,
     opts: SolverOptions,
-    fd: bool,
+    tangent: Tangent,
+    /// The tangent the factorised matrix `lu` was built with.
+    lu_tangent: Tangent,
     t: f64,
     poses: Vec<Pose>,
     v: DVector<f64>,
@@ -164,9 +209,9 @@ impl<'m> GeneralizedAlpha<'m> {
         let alpha_f = rho_inf / (rho_inf + 1.0);
         let gamma = 0.5 + alpha_f - alpha_m;
         let beta = 0.25 * (gamma + 0.5).powi(2);
-        let fd = opts
-            .fd_stiffness
-            .unwrap_or_else(|| (0..mech.n_bodies()).any(|b| mech.body(b).n_f() > 0));
+        let tangent = opts.tangent.unwrap_or_else(|| {
+            if (0..mech.n_bodies()).any(|b| mech.body(b).n_f() > 0) { Tangent::Structural } else { Tangent::Mass }
+        });
         let poses = mech.initial_poses();
         let v = mech.initial_velocities();
         let z = mech.initial_first_order();
@@ -193,7 +238,8 @@ impl<'m> GeneralizedAlpha<'m> {
             gamma,
             beta,
             opts,
-            fd,
+            tangent,
+            lu_tangent: tangent,
             t: 0.0,
             poses,
             a: a0,
@@ -240,12 +286,14 @@ impl<'m> GeneralizedAlpha<'m> {
         (r, d.mass, ev.jac, ev.phi)
     }
 
-    /// Build and factorise the iteration matrix at the iterate Δq (configuration
-    /// q₀ ∘ exp(Δq)). The constraint rows are J T(Δq), T the tangent operator of each body's
-    /// rotation increment, so that the linearisation is exact in Δq on SO(3).
+    /// Build and factorise the iteration matrix with the tangent terms `tangent` at the
+    /// iterate Δq (configuration q₀ ∘ exp(Δq)). The constraint rows are J T(Δq), T the
+    /// tangent operator of each body's rotation increment, so that the linearisation is
+    /// exact in Δq on SO(3).
     #[allow(clippy::too_many_arguments)]
     fn build_matrix(
         &mut self,
+        tangent: Tangent,
         t: f64,
         dq: &DVector<f64>,
         v: &DVector<f64>,
@@ -259,8 +307,11 @@ impl<'m> GeneralizedAlpha<'m> {
         let mech = self.mech;
         let (nv, nc) = (jac.ncols(), jac.nrows());
         let mut s11 = mass.clone();
-        if self.fd {
-            let (bp, gp) = (self.beta_p(), self.gamma_p());
+        let (bp, gp) = (self.beta_p(), self.gamma_p());
+        if tangent == Tangent::Structural {
+            mech.add_structural_tangent(1.0 / bp, gp / bp, &mut s11);
+        }
+        if tangent == Tangent::FiniteDifference {
             let mut dqp = dq.clone();
             let q1 = mech.retract(&self.poses, dq);
             for j in 0..nv {
@@ -294,11 +345,45 @@ impl<'m> GeneralizedAlpha<'m> {
         }
         s.view_mut((nv, 0), (nc, nv)).copy_from(&jt);
         self.lu = Some(s.lu());
+        self.lu_tangent = tangent;
         self.stats.jacobian_updates += 1;
     }
 
     /// Advance one step of size h.
     pub fn step(&mut self) -> Result<StepStats, SolverError> {
+        let (it, fell_back) = match self.newton(self.tangent) {
+            Ok(it) => (it, false),
+            Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. })
+                if self.tangent != Tangent::FiniteDifference && self.opts.fallback_to_finite_difference =>
+            {
+                // The matrix lacks terms this step needs (the iterates diverged, possibly
+                // into a degenerate configuration): retry with the exact one.
+                self.stats.fallbacks += 1;
+                (self.newton(Tangent::FiniteDifference)?, true)
+            }
+            Err(e) => return Err(e),
+        };
+        let mech = self.mech;
+        self.refresh_next =
+            it.iterations > self.opts.refresh_iterations || it.max_theta > self.opts.refresh_contraction;
+        self.poses = mech.retract(&self.poses, &it.dq);
+        self.v = it.v;
+        self.previous = Some((std::mem::replace(&mut self.vdot, it.vdot), self.lambda.clone()));
+        self.a = it.a;
+        self.lambda = it.lambda;
+        self.z = it.z;
+        self.zdot = it.zdot;
+        self.w = it.w;
+        self.t += self.h;
+        self.p_t = mech.thermal_outputs(self.t, &self.z);
+        self.stats.steps += 1;
+        self.stats.max_iterations_in_step = self.stats.max_iterations_in_step.max(it.iterations);
+        Ok(StepStats { iterations: it.iterations, jacobian_updates: it.updates, correction: it.norm, fell_back })
+    }
+
+    /// The Newton iteration of one step from the predictor, with iteration matrices of
+    /// tangent `tangent`; returns the converged iterate (nothing is committed).
+    fn newton(&mut self, tangent: Tangent) -> Result<Iterate, SolverError> {
         let mech = self.mech;
         let (h, am, af, g, b) = (self.h, self.alpha_m, self.alpha_f, self.gamma, self.beta);
         let (bp, gp, kappa) = (self.beta_p(), self.gamma_p(), self.kappa());
@@ -319,7 +404,7 @@ impl<'m> GeneralizedAlpha<'m> {
         let mut z1 = &self.z + &self.w * (h * (1.0 - g)) + &w1 * (h * g);
         let mut rate = DVector::zeros(z1.len());
 
-        let mut refresh = self.lu.is_none() || self.refresh_next || !self.opts.reuse_jacobian;
+        let mut refresh = self.lu.is_none() || self.refresh_next || !self.opts.reuse_jacobian || self.lu_tangent != tangent;
         let mut updates = 0;
         let mut prev = f64::INFINITY;
         let mut last_residual = f64::NAN;
@@ -341,7 +426,7 @@ impl<'m> GeneralizedAlpha<'m> {
             }
             let built_now = refresh;
             if refresh {
-                self.build_matrix(t1, &dq, &v1, &vdot1, &lam, &p_t1, &r, &mass, &jac);
+                self.build_matrix(tangent, t1, &dq, &v1, &vdot1, &lam, &p_t1, &r, &mass, &jac);
                 updates += 1;
                 refresh = false;
             }
@@ -408,22 +493,9 @@ impl<'m> GeneralizedAlpha<'m> {
                 hint: HINT_STEP,
             });
         }
-        self.refresh_next =
-            iterations > self.opts.refresh_iterations || max_theta > self.opts.refresh_contraction;
-        self.poses = mech.retract(&self.poses, &dq);
-        self.v = v1;
-        self.previous = Some((std::mem::replace(&mut self.vdot, vdot1), self.lambda.clone()));
-        self.a = a1;
-        self.lambda = lam;
-        self.z = z1;
-        self.zdot = zdot1;
-        self.w = w1;
-        self.t = t1;
-        self.p_t = mech.thermal_outputs(t1, &self.z);
-        self.stats.steps += 1;
-        self.stats.max_iterations_in_step = self.stats.max_iterations_in_step.max(iterations);
-        Ok(StepStats { iterations, jacobian_updates: updates, correction: norm })
+        Ok(Iterate { dq, v: v1, vdot: vdot1, a: a1, lambda: lam, z: z1, zdot: zdot1, w: w1, iterations, updates, norm, max_theta })
     }
+
 
     /// Step until `t_end` (within h/2); returns the cumulative statistics.
     pub fn run_to(&mut self, t_end: f64) -> Result<NewtonStats, SolverError> {

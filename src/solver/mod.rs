@@ -5,4 +5,4 @@
 
 mod generalized_alpha;
 
-pub use generalized_alpha::{GeneralizedAlpha, NewtonStats, SolverError, SolverOptions, StepStats};
+pub use generalized_alpha::{GeneralizedAlpha, NewtonStats, SolverError, SolverOptions, StepStats, Tangent};

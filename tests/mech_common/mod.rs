@@ -108,6 +108,11 @@ impl Body for ModalRod {
         }
         h
     }
+    fn add_structural_tangent(&self, k: f64, _d: f64, out: &mut nalgebra::DMatrixViewMut<f64>) {
+        for (i, w) in self.omega_f.iter().enumerate() {
+            out[(6 + i, 6 + i)] += k * 1e-3 * w * w;
+        }
+    }
     fn n_markers(&self) -> usize {
         2
     }
