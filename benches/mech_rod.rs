@@ -4,6 +4,8 @@
 //! scenes/slider_crank_elastic.toml) with their default mode counts and h = 1e-4 s, the
 //! same with 14 structural modes (the Exudyn comparison of benches/exudyn), and one
 //! derivative evaluation of the flexible body (mass matrix + forces, `evaluate_into`).
+//! Each step benchmark runs twice: with the default iteration matrix (the structural
+//! tangent) and, as the baseline measured in the same run, with the finite-difference one.
 //!
 //! `cargo bench --bench mech_rod`; the figures go to docs/performance.md.
 
@@ -15,6 +17,7 @@ use thermoflex::mechanism::ROD;
 use thermoflex::mechanism::monolithic;
 use thermoflex::reduction;
 use thermoflex::scene::{self, Scene};
+use thermoflex::solver::{GeneralizedAlpha, SolverOptions, Tangent};
 
 fn load(name: &str) -> (Scene, std::path::PathBuf) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
@@ -24,20 +27,26 @@ fn load(name: &str) -> (Scene, std::path::PathBuf) {
 fn bench_scene(c: &mut Criterion, label: &str, scene: &Scene, dir: &Path) {
     let (rb, _) = reduction::reduce(scene, dir, &mut |_| {}).expect("reduce");
     let model = monolithic::build(scene, &rb).expect("model");
-    let mut s = monolithic::solver(scene, &model).expect("solver");
-    // Past the start-up transient, then steady stepping.
-    for _ in 0..200 {
-        s.step().expect("step");
-    }
     let h = scene.solver.step;
-    let name = format!("{label}: step (h = {h:e} s, n_f = {}, n_t = {})", rb.n_f, rb.n_t);
-    c.bench_function(&name, |b| b.iter(|| s.step().expect("step")));
-    let st = s.stats();
-    eprintln!(
-        "{name}: Newton {:.2} it/step, {:.4} factorisations/step",
-        st.iterations as f64 / st.steps as f64,
-        st.jacobian_updates as f64 / st.steps as f64
-    );
+    for tangent in [Tangent::Structural, Tangent::FiniteDifference] {
+        let opts = SolverOptions { tangent: Some(tangent), ..Default::default() };
+        let mut s = GeneralizedAlpha::new(&model.mechanism, h, scene.solver.rho_inf, opts).expect("solver");
+        // Past the start-up transient, then steady stepping.
+        for _ in 0..200 {
+            s.step().expect("step");
+        }
+        let name = format!("{label}: step, {tangent:?} tangent (h = {h:e} s, n_f = {}, n_t = {})", rb.n_f, rb.n_t);
+        c.bench_function(&name, |b| b.iter(|| s.step().expect("step")));
+        let st = s.stats();
+        eprintln!(
+            "{name}: Newton {:.2} it/step, {:.4} factorisations/step, {} fallbacks in {} steps",
+            st.iterations as f64 / st.steps as f64,
+            st.jacobian_updates as f64 / st.steps as f64,
+            st.fallbacks,
+            st.steps
+        );
+    }
+    let s = monolithic::solver(scene, &model).expect("solver");
 
     // One derivative evaluation of the rod at the current state.
     let rod = &model.rod;

@@ -635,6 +635,15 @@ impl Body for FlexibleBody {
         h
     }
 
+    fn evaluate(&self, c: &Config, g: &Vector3<f64>, mass: &mut nalgebra::DMatrixViewMut<f64>, forces: &mut nalgebra::DVectorViewMut<f64>) {
+        // One pass over the inertia invariants for both (they are most of the cost).
+        let n = self.n_vel();
+        let (mut m, mut h) = (DMatrix::zeros(n, n), DVector::zeros(n));
+        self.evaluate_into(c, g, &mut self.workspace(), &mut m, &mut h);
+        mass.copy_from(&m);
+        forces.copy_from(&h);
+    }
+
     fn add_structural_tangent(&self, k: f64, d: f64, out: &mut nalgebra::DMatrixViewMut<f64>) {
         let n = self.n_f;
         if n == 0 {

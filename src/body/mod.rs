@@ -81,6 +81,12 @@ pub trait Body: Send + Sync {
     /// Generalized forces h(q, v) over v (everything but constraint forces), with gravity
     /// `g` (global, m/s²; pass zero when the gravity effect is off).
     fn forces(&self, c: &Config, g: &Vector3<f64>) -> DVector<f64>;
+    /// Mass matrix and generalized forces together into `mass` and `forces` (views of a
+    /// mechanism's matrices); a body that shares work between the two overrides this.
+    fn evaluate(&self, c: &Config, g: &Vector3<f64>, mass: &mut nalgebra::DMatrixViewMut<f64>, forces: &mut nalgebra::DVectorViewMut<f64>) {
+        mass.copy_from(&self.mass_matrix(c));
+        forces.copy_from(&self.forces(c, g));
+    }
     /// Add `k` times the structural stiffness and `d` times the structural damping matrix —
     /// the constant, analytic part of −∂h/∂q and −∂h/∂v, over the p_f block — to `out`
     /// (this body's n_vel × n_vel block of an iteration matrix). A rigid body has neither.

@@ -409,8 +409,7 @@ impl Mechanism {
         for (b, e) in self.bodies.iter().enumerate() {
             let o = e.vel_offset;
             let n = e.body.n_vel();
-            mass.view_mut((o, o), (n, n)).copy_from(&e.body.mass_matrix(&cfg[b]));
-            forces.rows_mut(o, n).copy_from(&e.body.forces(&cfg[b], &self.gravity));
+            e.body.evaluate(&cfg[b], &self.gravity, &mut mass.view_mut((o, o), (n, n)), &mut forces.rows_mut(o, n));
         }
         Dynamics { mass, forces }
     }
