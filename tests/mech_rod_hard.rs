@@ -99,7 +99,7 @@ fn elastic_rod_energy_balance_driver_work() {
 }
 
 #[test]
-#[ignore = "open (docs/status.md): Newton diverges at step 26 (t = 1.7e-3 s, h = 6.6e-5 s, rho_inf 0.5): with an exact (FD-checked) iteration matrix the corrections grow in the rod's spin about its chord, whose inertia is 3e-7 kg m2"]
+#[ignore = "open (docs/status.md): Newton diverges at step 367 (t = 0.024 s, h = 6.6e-5 s, rho_inf 0.5) with the structural tangent and with the finite-difference fallback: the corrections grow in the rod's spin about its chord, whose inertia is 3e-7 kg m2"]
 fn crank_speed_near_first_bending_resonance_stays_stable() {
     let mut scene = load_scene("slider_crank_elastic");
     set_axial_divisions(&mut scene, 15);
