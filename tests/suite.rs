@@ -17,6 +17,7 @@ mod body_free;
 mod body_markers;
 mod body_thermal;
 mod cli_check;
+mod cli_fmu;
 mod cli_reduce;
 mod cli_simulate;
 mod eigen_linalg;
