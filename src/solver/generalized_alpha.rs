@@ -17,10 +17,11 @@
 //! and the multipliers scaled by 1/β', so that the iteration matrix
 //!   [M + (γ'/β') C_t + K_t/β'   Jᵀ]
 //!   [J                          0 ]
-//! is O(1) for any h (Bottasso, Bauchau & Cardona's scaling). C_t and K_t are optional
-//! finite-difference tangents of the mechanical residual (on by default when a body has
-//! structural coordinates); the matrix is LU-factorised and reused across iterations and
-//! steps until convergence slows (modified Newton). The first-order block I − F/κ is
+//! is O(1) for any h (Bottasso, Bauchau & Cardona's scaling). C_t and K_t are the bodies'
+//! structural damping and stiffness by default when a body has structural coordinates
+//! ([`Tangent::Structural`]), with the finite-difference tangents of the whole residual as a
+//! per-step fallback ([`Tangent`]); the matrix is LU-factorised and reused across
+//! iterations and steps until convergence slows (modified Newton). The first-order block I − F/κ is
 //! factorised once (F = ∂f/∂z is constant). The small coupling of z into the mechanical
 //! residual (through p_T) is left out of the iteration matrix.
 
