@@ -46,7 +46,29 @@ fn bench_scene(c: &mut Criterion, label: &str, scene: &Scene, dir: &Path) {
             st.steps
         );
     }
-    let s = monolithic::solver(scene, &model).expect("solver");
+    let mut s = monolithic::solver(scene, &model).expect("solver");
+    for _ in 0..200 {
+        s.step().expect("step");
+    }
+
+    // The parts of one residual evaluation and of one matrix factorisation, at that state.
+    let mech = &model.mechanism;
+    let (poses, v, p_t) = (s.poses().to_vec(), s.velocities().clone(), s.thermal_outputs().to_vec());
+    c.bench_function(&format!("{label}: mechanism dynamics (mass matrix + forces, all bodies)"), |b| {
+        b.iter(|| mech.dynamics(&poses, &v, &p_t))
+    });
+    c.bench_function(&format!("{label}: mechanism constraints (Φ, J, bias)"), |b| b.iter(|| mech.constraints(s.time(), &poses, &v, &p_t)));
+    let ev = mech.constraints(s.time(), &poses, &v, &p_t);
+    let d = mech.dynamics(&poses, &v, &p_t);
+    let (nv, nc) = (ev.jac.ncols(), ev.jac.nrows());
+    let mut kkt = DMatrix::zeros(nv + nc, nv + nc);
+    kkt.view_mut((0, 0), (nv, nv)).copy_from(&d.mass);
+    kkt.view_mut((0, nv), (nv, nc)).copy_from(&ev.jac.transpose());
+    kkt.view_mut((nv, 0), (nc, nv)).copy_from(&ev.jac);
+    c.bench_function(&format!("{label}: LU of the {}×{} iteration matrix", nv + nc, nv + nc), |b| b.iter(|| kkt.clone().lu()));
+    let lu = kkt.clone().lu();
+    let rhs = DVector::from_element(nv + nc, 1.0);
+    c.bench_function(&format!("{label}: solve with the factorised matrix"), |b| b.iter(|| lu.solve(&rhs)));
 
     // One derivative evaluation of the rod at the current state.
     let rod = &model.rod;
