@@ -1,0 +1,455 @@
+#!/usr/bin/env python3
+"""Side-by-side run of scene (c), the slider-crank with an elastic rod, in thermoflex and in
+Exudyn (1.13.6): the same FE rod (exported by `examples/export_fe.rs`), the same number of
+fixed-interface modes, the same step and generalized-alpha rho_inf. Prints and writes a table
+of wall time per step (median of RUNS runs of each, interleaved) and the max differences of
+slider position and rod mid-span deflection.
+
+Run from the repository root with a Python that has exudyn, numpy and scipy:
+
+    CARGO_TARGET_DIR=/work/main/target /tmp/exu/bin/python benches/exudyn/compare.py \
+        --modes 14 --end 0.1 --runs 3
+
+Options: --scene (default scenes/slider_crank_elastic.toml), --modes, --step (default the
+scene's), --end, --runs, --damping (modal damping ratio, default 0 in both; see README),
+--out (work folder, default $CARGO_TARGET_DIR/exudyn-compare), --md (Markdown table,
+default benches/exudyn/results.md; '' for none), --no-build.
+
+The Exudyn model (see README.md for the mapping): rod = ObjectFFRFreducedOrder from
+Hurty-Craig-Bampton modes with RBE2 end faces (ComputeHurtyCraigBamptonModes, first
+interface's rigid motion excluded, so 6 static + MODES eigen modes, the same space as
+thermoflex's 6 interface + MODES fixed-interface coordinates); crank = rigid body on a
+revolute joint about global x (ObjectJointGeneric) driven at constant speed by a
+velocity-level coordinate constraint on its first Tait-Bryan angle; spherical joint
+crank-rod (MarkerSuperElementPosition on the end0 face nodes); universal joint rod-slider
+(ObjectJointGeneric locking one rotation: rod y axis perpendicular to global z, on a
+MarkerSuperElementRigid of the end1 face nodes); slider on ObjectJointPrismaticX along
+global x at y = -e, z = 0. Initial state: the closed-form configuration with the rod moving
+as a rigid body, elastic coordinates and their rates zero (as thermoflex).
+"""
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def log(*a):
+    print(*a, flush=True)
+
+
+# --------------------------------------------------------------------------------------
+# Scene and thermoflex side
+# --------------------------------------------------------------------------------------
+
+def comparison_scene(src_text, modes, damping, step, end, every, frame):
+    """The scene's text with [reduction], [solver], [output] replaced, body.frame set and a
+    new name."""
+    out, skip, section = [], False, None
+    for line in src_text.splitlines():
+        s = line.strip()
+        if s.startswith('['):
+            section = s
+            skip = s in ('[reduction]', '[solver]', '[output]')
+        if skip:
+            continue
+        if section is None and s.startswith('name') and '=' in s:
+            line = 'name = "exudyn_compare"'
+        if section == '[body]' and s.split('=')[0].strip() == 'frame':
+            continue
+        out.append(line)
+        if s == '[body]':
+            out.append(f'frame = "{frame}"')
+    out += [
+        '', '[reduction]', f'structural_modes = {modes}', f'damping_ratio = {damping!r}',
+        '', '[solver]', f'end_time = {end!r}', f'step = {step!r}', f'rho_inf = {{rho}}',
+        '', '[output]', f'every = {every}', 'vtk = false', 'plots = false', '',
+    ]
+    return '\n'.join(out)
+
+
+def build(target):
+    log('building thermoflex (release) and examples/export_fe ...')
+    subprocess.run(['cargo', 'build', '--release', '--bin', 'thermoflex', '--example', 'export_fe'],
+                   cwd=REPO, check=True, env=dict(os.environ, CARGO_TARGET_DIR=str(target)))
+
+
+def read_history(path):
+    with open(path) as f:
+        head = f.readline().strip().split(',')
+    data = np.loadtxt(path, delimiter=',', skiprows=1, ndmin=2)
+    return {name: data[:, j] for j, name in enumerate(head)}
+
+
+def run_thermoflex(tf, scene, body, out):
+    if out.exists():
+        shutil.rmtree(out)
+    r = subprocess.run([str(tf), 'simulate', str(scene), '--body', str(body), '--out', str(out)],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f'thermoflex simulate failed:\n{r.stdout}\n{r.stderr}')
+    summary = json.loads((out / 'summary.json').read_text())
+    return summary, read_history(out / 'history.csv')
+
+
+# --------------------------------------------------------------------------------------
+# Exudyn side
+# --------------------------------------------------------------------------------------
+
+def load_fe(folder):
+    import scipy.sparse as sp
+    info = json.loads((folder / 'fe.json').read_text())
+    n = info['nodes']
+    nodes = np.fromfile(folder / 'nodes.f64', dtype='<f8').reshape(n, 3)
+
+    def sparse(name, size):
+        r = np.fromfile(folder / f'{name}_rows.u64', dtype='<u8').astype(np.int64)
+        c = np.fromfile(folder / f'{name}_cols.u64', dtype='<u8').astype(np.int64)
+        v = np.fromfile(folder / f'{name}_vals.f64', dtype='<f8')
+        return sp.csr_matrix((v, (r, c)), shape=(size, size))
+
+    m = sparse('mass', n)
+    k = sparse('stiffness', 3 * n)
+    mass3 = sp.kron(m, sp.identity(3), format='csr')  # M = m ⊗ I3, dofs 3a+i
+    return info, nodes, mass3, k
+
+
+def closed_form_start(r, e, omega, p0_body, p1_body):
+    """Rod pose and velocities at t = 0 as in src/mechanism/slider_crank.rs."""
+    L = np.linalg.norm(p1_body - p0_body)
+    xs = np.sqrt(L * L - e * e - r * r)
+    pin = np.array([0.0, 0.0, r])
+    slider = np.array([xs, -e, 0.0])
+    u = (slider - pin) / np.linalg.norm(slider - pin)
+    y = np.cross([0.0, 0.0, 1.0], u)
+    y /= np.linalg.norm(y)
+    A = np.column_stack([u, y, np.cross(u, y)])
+    v_pin = np.array([0.0, -r * omega, 0.0])
+    v_slider = np.array([e * r * omega / xs, 0.0, 0.0])
+    # omega_rod: v_pin + w x (slider - pin) = v_slider and (w x y) . z = 0 (universal joint).
+    d = slider - pin
+    skew = lambda a: np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    G = np.vstack([-skew(d), np.cross(y, [0.0, 0.0, 1.0])[None, :]])
+    rhs = np.concatenate([v_slider - v_pin, [0.0]])
+    w, *_ = np.linalg.lstsq(G, rhs, rcond=None)
+    assert np.linalg.norm(G @ w - rhs) < 1e-10 * (1 + abs(omega)), 'inconsistent start velocities'
+    R = pin - A @ p0_body
+    v_frame = v_pin + np.cross(w, R - pin)
+    return dict(L=L, xs=xs, A=A, R=R, v_frame=v_frame, w=w, v_slider=v_slider, slider=slider)
+
+
+class ExudynModel:
+    def __init__(self, fe_dir, modes, mech, damping, frame):
+        self.frame = frame
+        from exudyn.FEM import FEMinterface, HCBstaticModeSelection, ObjectFFRFreducedOrderInterface
+        self.info, nodes, M, K = load_fe(fe_dir)
+        fem = FEMinterface()
+        fem.nodes = {'Position': nodes}
+        fem.massMatrix = M
+        fem.stiffnessMatrix = K
+        ifs = self.info['interfaces']
+        self.boundary = [list(ifs[0]['nodes']), list(ifs[1]['nodes'])]
+        t0 = time.perf_counter()
+        fem.ComputeHurtyCraigBamptonModes(boundaryNodesList=self.boundary, nEigenModes=modes,
+                                          useSparseSolver=True,
+                                          computationMode=HCBstaticModeSelection.RBE2)
+        self.hcb_seconds = time.perf_counter() - t0
+        self.eigen_hz = np.sort(np.asarray(fem.GetEigenFrequenciesHz()))
+        self.cms = ObjectFFRFreducedOrderInterface(fem)
+        self.n_modes = self.cms.nModes
+        self.nodes = nodes
+        self.mech = mech
+        self.damping_matrix = None
+        if damping > 0:
+            # Modal damping zeta on every mode of Exudyn's reduced pencil (K_r, M_r), the same
+            # rule as thermoflex's D = M V diag(2 zeta w) V^T M, but on a different pencil
+            # (Exudyn's frame is the end0 face, thermoflex's the chord), so not identical.
+            from scipy.linalg import eigh
+            Mr, Kr = self.cms.massMatrixReduced, self.cms.stiffnessMatrixReduced
+            lam, V = eigh(Kr, Mr)
+            MV = Mr @ V
+            self.damping_matrix = MV @ np.diag(2 * damping * np.sqrt(np.maximum(lam, 0))) @ MV.T
+        p0 = np.array(ifs[0]['master'])
+        p1 = np.array(ifs[1]['master'])
+        self.p0, self.p1 = p0, p1
+        self.probe = self.info['probe']['node']
+        xp = nodes[self.probe]
+        chord = p1 - p0
+        self.xi = float((xp - p0) @ chord / (chord @ chord))
+        self.probe_offset = xp - ((1 - self.xi) * p0 + self.xi * p1)  # body frame, ~0 on the axis
+
+    def run(self, h, end, rho, every, modified_newton=None):
+        import exudyn as exu
+        import exudyn.itemInterface as eii
+        r, omega, e, m_s, m_c = (self.mech[k] for k in ('r', 'omega', 'e', 'slider_mass', 'crank_mass'))
+        st = closed_form_start(r, e, omega, self.p0, self.p1)
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        ground = mbs.AddObject(eii.ObjectGround())
+
+        # Crank: slender bar along body z from the axis to the pin, Tait-Bryan angles so that
+        # the first angle is the crank angle.
+        ic = m_c * r * r / 12.0
+        n_crank = mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6,
+                                                    initialVelocities=[0, 0, 0, omega, 0, 0]))
+        o_crank = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_crank, mass=m_c,
+                                                    inertia=[ic + m_c * (r / 2) ** 2, ic + m_c * (r / 2) ** 2, 1e-3 * ic, 0, 0, 0],
+                                                    centerOfMass=[0, 0, r / 2]))
+        m_g0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0, 0, 0]))
+        m_c0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_crank, localPosition=[0, 0, 0]))
+        mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=[m_g0, m_c0], constrainedAxes=[1, 1, 1, 0, 1, 1]))
+        n_gc = mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0, 0, 0]))
+        m_gc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n_gc, coordinate=0))
+        m_phi = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n_crank, coordinate=3))
+        mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[m_gc, m_phi], velocityLevel=True,
+                                                    offset=omega))
+        m_pin = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_crank, localPosition=[0, 0, r]))
+
+        # Rod.
+        A = st['A']
+        w = st['w']
+        v_frame = st['v_frame']
+        rod = self.cms.AddObjectFFRFreducedOrder(mbs, positionRef=list(st['R']), initialVelocity=list(v_frame),
+                                                 rotationMatrixRef=A, initialAngularVelocity=list(w))
+        o_rod = rod['oFFRFreducedOrder']
+        if self.damping_matrix is not None:
+            mc = exu.MatrixContainer()
+            mc.SetWithDenseMatrix(self.damping_matrix, useDenseMatrix=False)
+            mbs.SetObjectParameter(o_rod, 'dampingMatrixReduced', mc)
+        n_b0, n_b1 = len(self.boundary[0]), len(self.boundary[1])
+        m_r0 = mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=o_rod, meshNodeNumbers=self.boundary[0],
+                                                            weightingFactors=[1.0 / n_b0] * n_b0))
+        m_r1 = mbs.AddMarker(eii.MarkerSuperElementRigid(bodyNumber=o_rod, meshNodeNumbers=self.boundary[1],
+                                                         weightingFactors=[1.0 / n_b1] * n_b1,
+                                                         offset=[0.0, 0.0, 0.0]))
+        mbs.AddObject(eii.ObjectJointSpherical(markerNumbers=[m_pin, m_r0]))
+
+        # Slider.
+        i_s = m_s * 0.02 * 0.02 / 6.0
+        n_sl = mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=list(st['slider']) + [1, 0, 0, 0],
+                                               initialVelocities=list(st['v_slider']) + [0, 0, 0, 0]))
+        o_sl = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_sl, mass=m_s, inertia=[i_s, i_s, i_s, 0, 0, 0]))
+        m_sl = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_sl, localPosition=[0, 0, 0]))
+        # Universal joint: rod (end1 face) y axis perpendicular to the slider's z axis.
+        mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=[m_r1, m_sl], constrainedAxes=[1, 1, 1, 1, 0, 0]))
+        m_rail = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0, -e, 0]))
+        mbs.AddObject(eii.ObjectJointPrismaticX(markerNumbers=[m_rail, m_sl]))
+
+        # Sensors (in memory), every `every` steps.
+        ovt = exu.OutputVariableType
+        sens = {
+            'slider': mbs.AddSensor(eii.SensorNode(nodeNumber=n_sl, outputVariableType=ovt.Position, storeInternal=True, writeToFile=False)),
+            'crank': mbs.AddSensor(eii.SensorNode(nodeNumber=n_crank, outputVariableType=ovt.Rotation, storeInternal=True, writeToFile=False)),
+            'p0': mbs.AddSensor(eii.SensorMarker(markerNumber=m_r0, outputVariableType=ovt.Position, storeInternal=True, writeToFile=False)),
+            'p1': mbs.AddSensor(eii.SensorMarker(markerNumber=m_r1, outputVariableType=ovt.Position, storeInternal=True, writeToFile=False)),
+            'probe': mbs.AddSensor(eii.SensorSuperElement(bodyNumber=o_rod, meshNodeNumber=self.probe, outputVariableType=ovt.Position, storeInternal=True, writeToFile=False)),
+            'rot': mbs.AddSensor(eii.SensorNode(nodeNumber=rod['nRigidBody'], outputVariableType=ovt.RotationMatrix, storeInternal=True, writeToFile=False)),
+        }
+        mbs.Assemble()
+
+        s = exu.SimulationSettings()
+        n_steps = int(round(end / h))
+        s.timeIntegration.numberOfSteps = n_steps
+        s.timeIntegration.endTime = n_steps * h
+        s.timeIntegration.generalizedAlpha.spectralRadius = rho
+        s.timeIntegration.generalizedAlpha.useNewmark = False
+        s.timeIntegration.generalizedAlpha.useIndex2Constraints = False
+        if modified_newton is not None:
+            s.timeIntegration.newton.useModifiedNewton = modified_newton
+        s.timeIntegration.verboseMode = 0
+        try:  # the names of 1.13.6 (the older ones still work, with a deprecation warning)
+            s.show.statistics = False
+            s.show.computationTime = False
+            s.solution.file.write = False
+            s.solution.sensors.writePeriod = every * h
+        except AttributeError:
+            s.displayStatistics = False
+            s.displayComputationTime = False
+            s.solutionSettings.writeSolutionToFile = False
+            s.solutionSettings.sensorsWritePeriod = every * h
+        s.parallel.numberOfThreads = 1
+
+        solver = exu.MainSolverImplicitSecondOrder()
+        t0 = time.perf_counter()
+        solver.InitializeSolver(mbs, s)
+        t1 = time.perf_counter()
+        ok = solver.SolveSteps(mbs, s)
+        t2 = time.perf_counter()
+        solver.FinalizeSolver(mbs, s)
+        it = solver.it
+        stats = dict(newton_iterations=int(it.newtonStepsCount), jacobians=int(it.newtonJacobiCount),
+                     init_s=t1 - t0, steps_s=t2 - t1, ok=bool(ok), steps=n_steps)
+        data = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in sens.items()}
+        return stats, self.outputs(data)
+
+    def outputs(self, d):
+        t = d['slider'][:, 0]
+        p0, p1, pp = d['p0'][:, 1:4], d['p1'][:, 1:4], d['probe'][:, 1:4]
+        rot = d['rot'][:, 1:10].reshape(-1, 3, 3)  # row-major A (body -> global)
+        chord = p1 - p0
+        if self.frame == 'chord':
+            # thermoflex's chord frame: x along the chord, roll from the first interface
+            # (Exudyn's frame is the end0 face, so its y axis, made normal to the chord).
+            ex = chord / np.linalg.norm(chord, axis=1)[:, None]
+            y_body = rot[:, :, 1]
+            ey = y_body - (np.sum(y_body * ex, axis=1))[:, None] * ex
+            ey /= np.linalg.norm(ey, axis=1)[:, None]
+            ez = np.cross(ex, ey)
+        else:
+            # The first interface's frame in both: Exudyn's frame axes as they are.
+            ey, ez = rot[:, :, 1], rot[:, :, 2]
+        wv = pp - ((1 - self.xi) * p0 + self.xi * p1)
+        dy = np.sum(wv * ey, axis=1) - self.probe_offset[1]
+        dz = np.sum(wv * ez, axis=1) - self.probe_offset[2]
+        return {'time': t, 'crank_angle': d['crank'][:, 1], 'slider_position': d['slider'][:, 1],
+                'rod_midspan_deflection_y': dy, 'rod_midspan_deflection_z': dz,
+                'rod_elongation': np.linalg.norm(chord, axis=1) - np.linalg.norm(self.p1 - self.p0)}
+
+
+# --------------------------------------------------------------------------------------
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('--scene', default=str(REPO / 'scenes' / 'slider_crank_elastic.toml'))
+    ap.add_argument('--modes', type=int, default=14)
+    ap.add_argument('--step', type=float, default=None)
+    ap.add_argument('--end', type=float, default=0.1)
+    ap.add_argument('--runs', type=int, default=3)
+    ap.add_argument('--damping', type=float, default=0.0)
+    ap.add_argument('--every', type=int, default=10)
+    ap.add_argument('--frame', choices=['chord', 'first_interface'], default='chord',
+                    help="thermoflex's body frame (Exudyn's is always the first interface's face)")
+    ap.add_argument('--exudyn-full-newton', action='store_true', help='Exudyn with full (not modified) Newton')
+    ap.add_argument('--out', default=None)
+    ap.add_argument('--md', default=str(REPO / 'benches' / 'exudyn' / 'results.md'))
+    ap.add_argument('--no-build', action='store_true')
+    a = ap.parse_args()
+
+    target = Path(os.environ.get('CARGO_TARGET_DIR', REPO / 'target'))
+    out = Path(a.out) if a.out else target / 'exudyn-compare'
+    out.mkdir(parents=True, exist_ok=True)
+    scene_path = Path(a.scene)
+    src = tomllib.loads(scene_path.read_text())
+    mechd = src['mechanism']
+    h = a.step if a.step is not None else src.get('solver', {}).get('step', 1e-4)
+    rho = src.get('solver', {}).get('rho_inf', 0.8)
+
+    if not a.no_build:
+        build(target)
+    # Private copies, so a concurrent build in the shared target folder cannot swap them.
+    tf = out / 'thermoflex'
+    exporter = out / 'export_fe'
+    shutil.copy2(target / 'release' / 'thermoflex', tf)
+    shutil.copy2(target / 'release' / 'examples' / 'export_fe', exporter)
+
+    scene_text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, a.frame).replace('{rho}', repr(rho))
+    scene_file = scene_path.parent / '.exudyn_compare_scene.toml'  # next to the original: relative mesh paths
+    scene_file.write_text(scene_text)
+    try:
+        (out / 'scene.toml').write_text(scene_text)
+        subprocess.run([str(exporter), str(scene_file), str(out / 'fe')], check=True)
+        r = subprocess.run([str(tf), 'reduce', str(scene_file), '--out', str(out / 'body')], capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f'thermoflex reduce failed:\n{r.stdout}\n{r.stderr}')
+        report = json.loads((out / 'body' / 'report.json').read_text())
+        tf_hz = np.array(report['structural']['frequencies_hz'])
+
+        fe_info = json.loads((out / 'fe' / 'fe.json').read_text())
+        mech = dict(r=mechd['crank_length'], omega=mechd['crank_speed'], e=mechd['offset'],
+                    slider_mass=mechd.get('slider_mass', 0.5 * fe_info['rod_mass_kg']),
+                    crank_mass=mechd.get('crank_mass', 0.5))
+        log(f'Exudyn: Hurty-Craig-Bampton modes ({a.modes} eigen + static, RBE2) ...')
+        exm = ExudynModel(out / 'fe', a.modes, mech, a.damping, a.frame)
+        log(f'  {exm.n_modes} Exudyn modal coordinates (thermoflex p_f: {report["coordinates"]["p_f"]}), HCB {exm.hcb_seconds:.1f} s')
+        freq_dev = float(np.max(np.abs(exm.eigen_hz - tf_hz) / tf_hz))
+        log(f'  fixed-interface frequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.2e}')
+
+        tf_us, ex_us, ex_init = [], [], []
+        tf_sum = ex_stats = None
+        for k in range(a.runs):
+            tf_sum, tf_hist = run_thermoflex(tf, scene_file, out / 'body' / 'body.tfbody', out / f'tf_run{k}')
+            tf_us.append(tf_sum['us_per_step'])
+            ex_stats, ex_hist = exm.run(h, a.end, rho, a.every, modified_newton=False if a.exudyn_full_newton else None)
+            if not ex_stats['ok']:
+                sys.exit('Exudyn did not finish the run')
+            ex_us.append(1e6 * ex_stats['steps_s'] / ex_stats['steps'])
+            ex_init.append(ex_stats['init_s'])
+            log(f'  run {k + 1}/{a.runs}: thermoflex {tf_us[-1]:.1f} us/step, Exudyn {ex_us[-1]:.1f} us/step')
+    finally:
+        scene_file.unlink(missing_ok=True)
+
+    # Differences at the common sample times.
+    t = tf_hist['time']
+    diffs = {}
+    for q in ('slider_position', 'rod_midspan_deflection_y', 'rod_midspan_deflection_z', 'rod_elongation'):
+        ex_q = np.interp(t, ex_hist['time'], ex_hist[q])
+        diffs[q] = (float(np.max(np.abs(tf_hist[q] - ex_q))), float(np.max(np.abs(tf_hist[q]))), float(np.max(np.abs(ex_q))))
+    crank_err = float(np.max(np.abs(np.interp(t, ex_hist['time'], ex_hist['crank_angle']) - mech['omega'] * t)))
+    tf_med, ex_med = statistics.median(tf_us), statistics.median(ex_us)
+
+    cmd = ' '.join(['CARGO_TARGET_DIR=' + str(target), Path(sys.executable).as_posix(),
+                    'benches/exudyn/compare.py'] + sys.argv[1:])
+    import exudyn
+    lines = [
+        f'Scene: `{scene_path.relative_to(REPO) if scene_path.is_absolute() and REPO in scene_path.parents else scene_path}` '
+        f'(r = {mech["r"]} m, Omega = {mech["omega"]} rad/s, e = {mech["e"]} m, slider {mech["slider_mass"]:.5f} kg), '
+        f'{a.modes} fixed-interface modes + 6 interface coordinates in both '
+        f'(thermoflex p_f = {report["coordinates"]["p_f"]}, Exudyn modal coordinates = {exm.n_modes}), '
+        f'h = {h:g} s, {tf_sum["steps"]} steps to t = {a.end:g} s, generalized-alpha rho_inf = {rho}, '
+        f'modal damping ratio {a.damping:g}, no gravity, thermoflex body frame `{a.frame}`. Exudyn {exudyn.__version__}'
+        f'{" (full Newton)" if a.exudyn_full_newton else " (default settings: modified Newton)"}.',
+        '',
+        f'Wall time per step, median of {a.runs} interleaved runs each:',
+        '',
+        '| | thermoflex | Exudyn | Exudyn / thermoflex |',
+        '| --- | ---: | ---: | ---: |',
+        f'| µs per step | {tf_med:.1f} | {ex_med:.1f} | {ex_med / tf_med:.1f} |',
+        f'| s per simulated s | {tf_med * 1e-6 / h:.2f} | {ex_med * 1e-6 / h:.2f} | |',
+        f'| all runs, µs per step | {", ".join(f"{x:.0f}" for x in tf_us)} | {", ".join(f"{x:.0f}" for x in ex_us)} | |',
+        f'| Newton iterations / matrix updates (last run) | {tf_sum["newton"]["iterations"]} / {tf_sum["newton"]["jacobian_updates"]} '
+        f'| {ex_stats["newton_iterations"]} / {ex_stats["jacobians"]} | |',
+        '',
+        f'Exudyn solver initialisation (not in the per-step figure): {statistics.median(ex_init) * 1e3:.1f} ms; '
+        f'thermoflex: model build and consistent start outside its timed loop.',
+        '',
+        'Answers (every sample of the thermoflex history, Exudyn interpolated to its times):',
+        '',
+        '| quantity | max abs difference | max abs thermoflex | max abs Exudyn |',
+        '| --- | ---: | ---: | ---: |',
+    ]
+    for q, (dmax, tmax, emax) in diffs.items():
+        lines.append(f'| {q} (m) | {dmax:.3e} | {tmax:.3e} | {emax:.3e} |')
+    lines += [
+        '',
+        f'Fixed-interface eigenfrequencies, max relative difference: {freq_dev:.1e} '
+        f'(thermoflex {", ".join(f"{x:.1f}" for x in tf_hz)} Hz).',
+        f'Exudyn crank angle against Omega t (velocity-level drive): max error {crank_err:.2e} rad.',
+        '',
+        'Command:',
+        '',
+        f'    {cmd}',
+    ]
+    text = '\n'.join(lines)
+    log('')
+    log(text)
+    np.savez(out / 'histories.npz', **{'tf_' + k: v for k, v in tf_hist.items()}, **{'ex_' + k: v for k, v in ex_hist.items()})
+    if a.md:
+        md = Path(a.md)
+        md.write_text('# thermoflex against Exudyn: scene (c), elastic rod\n\n'
+                      f'Generated by `benches/exudyn/compare.py` on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())} '
+                      f'(shared 2-core machine; load average at the end {os.getloadavg()[0]:.1f}).\n\n' + text + '\n')
+        log(f'\nwrote {md}')
+
+
+if __name__ == '__main__':
+    main()
