@@ -149,8 +149,7 @@ def closed_form_start(r, e, omega, p0_body, p1_body):
 
 
 class ExudynModel:
-    def __init__(self, fe_dir, modes, mech, damping, frame):
-        self.frame = frame
+    def __init__(self, fe_dir, modes, mech, damping):
         from exudyn.FEM import FEMinterface, HCBstaticModeSelection, ObjectFFRFreducedOrderInterface
         self.info, nodes, M, K = load_fe(fe_dir)
         fem = FEMinterface()
@@ -283,37 +282,40 @@ class ExudynModel:
         t0 = time.perf_counter()
         solver.InitializeSolver(mbs, s)
         t1 = time.perf_counter()
+        c1 = time.process_time()
         ok = solver.SolveSteps(mbs, s)
         t2 = time.perf_counter()
+        c2 = time.process_time()
         solver.FinalizeSolver(mbs, s)
         it = solver.it
         stats = dict(newton_iterations=int(it.newtonStepsCount), jacobians=int(it.newtonJacobiCount),
-                     init_s=t1 - t0, steps_s=t2 - t1, ok=bool(ok), steps=n_steps)
+                     init_s=t1 - t0, steps_s=t2 - t1, cpu_s=c2 - c1, ok=bool(ok), steps=n_steps)
         data = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in sens.items()}
         return stats, self.outputs(data)
 
     def outputs(self, d):
+        """Histories with the deflection in the axes of each thermoflex frame: `chord` (x
+        along the chord, roll from the first interface: Exudyn's frame is the end0 face, so its
+        y axis made normal to the chord) and `first_interface` (Exudyn's frame axes as they
+        are, the same frame as thermoflex's)."""
         t = d['slider'][:, 0]
         p0, p1, pp = d['p0'][:, 1:4], d['p1'][:, 1:4], d['probe'][:, 1:4]
         rot = d['rot'][:, 1:10].reshape(-1, 3, 3)  # row-major A (body -> global)
         chord = p1 - p0
-        if self.frame == 'chord':
-            # thermoflex's chord frame: x along the chord, roll from the first interface
-            # (Exudyn's frame is the end0 face, so its y axis, made normal to the chord).
-            ex = chord / np.linalg.norm(chord, axis=1)[:, None]
-            y_body = rot[:, :, 1]
-            ey = y_body - (np.sum(y_body * ex, axis=1))[:, None] * ex
-            ey /= np.linalg.norm(ey, axis=1)[:, None]
-            ez = np.cross(ex, ey)
-        else:
-            # The first interface's frame in both: Exudyn's frame axes as they are.
-            ey, ez = rot[:, :, 1], rot[:, :, 2]
+        ex = chord / np.linalg.norm(chord, axis=1)[:, None]
+        y_body = rot[:, :, 1]
+        ey = y_body - (np.sum(y_body * ex, axis=1))[:, None] * ex
+        ey /= np.linalg.norm(ey, axis=1)[:, None]
+        axes = {'chord': (ey, np.cross(ex, ey)), 'first_interface': (rot[:, :, 1], rot[:, :, 2])}
         wv = pp - ((1 - self.xi) * p0 + self.xi * p1)
-        dy = np.sum(wv * ey, axis=1) - self.probe_offset[1]
-        dz = np.sum(wv * ez, axis=1) - self.probe_offset[2]
-        return {'time': t, 'crank_angle': d['crank'][:, 1], 'slider_position': d['slider'][:, 1],
-                'rod_midspan_deflection_y': dy, 'rod_midspan_deflection_z': dz,
-                'rod_elongation': np.linalg.norm(chord, axis=1) - np.linalg.norm(self.p1 - self.p0)}
+        common = {'time': t, 'crank_angle': d['crank'][:, 1], 'slider_position': d['slider'][:, 1],
+                  'rod_elongation': np.linalg.norm(chord, axis=1) - np.linalg.norm(self.p1 - self.p0)}
+        res = {}
+        for frame, (ay, az) in axes.items():
+            res[frame] = dict(common,
+                              rod_midspan_deflection_y=np.sum(wv * ay, axis=1) - self.probe_offset[1],
+                              rod_midspan_deflection_z=np.sum(wv * az, axis=1) - self.probe_offset[2])
+        return res
 
 
 # --------------------------------------------------------------------------------------
@@ -327,18 +329,20 @@ def main():
     ap.add_argument('--runs', type=int, default=3)
     ap.add_argument('--damping', type=float, default=0.0)
     ap.add_argument('--every', type=int, default=10)
-    ap.add_argument('--frame', choices=['chord', 'first_interface'], default='chord',
-                    help="thermoflex's body frame (Exudyn's is always the first interface's face)")
+    ap.add_argument('--frame', choices=['chord', 'first_interface', 'both'], default='both',
+                    help="thermoflex's body frame (Exudyn's is always the first interface's face); "
+                         "both: a thermoflex run of each against the same Exudyn runs")
     ap.add_argument('--exudyn-full-newton', action='store_true', help='Exudyn with full (not modified) Newton')
     ap.add_argument('--out', default=None)
     ap.add_argument('--md', default=str(REPO / 'benches' / 'exudyn' / 'results.md'))
     ap.add_argument('--no-build', action='store_true')
     a = ap.parse_args()
+    frames = ['chord', 'first_interface'] if a.frame == 'both' else [a.frame]
 
     target = Path(os.environ.get('CARGO_TARGET_DIR', REPO / 'target'))
     out = Path(a.out) if a.out else target / 'exudyn-compare'
     out.mkdir(parents=True, exist_ok=True)
-    scene_path = Path(a.scene)
+    scene_path = Path(a.scene).resolve()
     src = tomllib.loads(scene_path.read_text())
     mechd = src['mechanism']
     h = a.step if a.step is not None else src.get('solver', {}).get('step', 1e-4)
@@ -352,88 +356,123 @@ def main():
     shutil.copy2(target / 'release' / 'thermoflex', tf)
     shutil.copy2(target / 'release' / 'examples' / 'export_fe', exporter)
 
-    scene_text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, a.frame).replace('{rho}', repr(rho))
-    scene_file = scene_path.parent / '.exudyn_compare_scene.toml'  # next to the original: relative mesh paths
-    scene_file.write_text(scene_text)
+    scene_files, reports = {}, {}
     try:
-        (out / 'scene.toml').write_text(scene_text)
-        subprocess.run([str(exporter), str(scene_file), str(out / 'fe')], check=True)
-        r = subprocess.run([str(tf), 'reduce', str(scene_file), '--out', str(out / 'body')], capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f'thermoflex reduce failed:\n{r.stdout}\n{r.stderr}')
-        report = json.loads((out / 'body' / 'report.json').read_text())
-        tf_hz = np.array(report['structural']['frequencies_hz'])
+        for fr in frames:
+            text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr).replace('{rho}', repr(rho))
+            # Next to the original, so relative mesh paths still resolve.
+            scene_files[fr] = scene_path.parent / f'.exudyn_compare_{fr}.toml'
+            scene_files[fr].write_text(text)
+            (out / f'scene_{fr}.toml').write_text(text)
+            r = subprocess.run([str(tf), 'reduce', str(scene_files[fr]), '--out', str(out / f'body_{fr}')], capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit(f'thermoflex reduce failed:\n{r.stdout}\n{r.stderr}')
+            reports[fr] = json.loads((out / f'body_{fr}' / 'report.json').read_text())
+        # Node coordinates relative to the first master with the mesh axes: the same for both
+        # frames of a bar along x (export_fe refuses anything else).
+        subprocess.run([str(exporter), str(scene_files[frames[0]]), str(out / 'fe')], check=True)
+        tf_hz = np.array(reports[frames[0]]['structural']['frequencies_hz'])
+        n_pf = reports[frames[0]]['coordinates']['p_f']
 
         fe_info = json.loads((out / 'fe' / 'fe.json').read_text())
         mech = dict(r=mechd['crank_length'], omega=mechd['crank_speed'], e=mechd['offset'],
                     slider_mass=mechd.get('slider_mass', 0.5 * fe_info['rod_mass_kg']),
                     crank_mass=mechd.get('crank_mass', 0.5))
         log(f'Exudyn: Hurty-Craig-Bampton modes ({a.modes} eigen + static, RBE2) ...')
-        exm = ExudynModel(out / 'fe', a.modes, mech, a.damping, a.frame)
-        log(f'  {exm.n_modes} Exudyn modal coordinates (thermoflex p_f: {report["coordinates"]["p_f"]}), HCB {exm.hcb_seconds:.1f} s')
+        exm = ExudynModel(out / 'fe', a.modes, mech, a.damping)
+        log(f'  {exm.n_modes} Exudyn modal coordinates (thermoflex p_f: {n_pf}), HCB {exm.hcb_seconds:.1f} s')
         freq_dev = float(np.max(np.abs(exm.eigen_hz - tf_hz) / tf_hz))
         log(f'  fixed-interface frequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.2e}')
 
-        tf_us, ex_us, ex_init = [], [], []
-        tf_sum = ex_stats = None
+        tf_us = {fr: [] for fr in frames}
+        tf_cpu = {fr: [] for fr in frames}
+        ex_cpu = []
+        tf_sum, tf_hist = {}, {}
+        ex_us, ex_init = [], []
         for k in range(a.runs):
-            tf_sum, tf_hist = run_thermoflex(tf, scene_file, out / 'body' / 'body.tfbody', out / f'tf_run{k}')
-            tf_us.append(tf_sum['us_per_step'])
+            for fr in frames:
+                tf_sum[fr], tf_hist[fr] = run_thermoflex(tf, scene_files[fr], out / f'body_{fr}' / 'body.tfbody', out / f'tf_{fr}_run{k}')
+                if not tf_sum[fr]['completed']:
+                    sys.exit(f'thermoflex ({fr}) did not finish: {tf_sum[fr]["error"]}')
+                tf_us[fr].append(tf_sum[fr]['us_per_step'])
+                tf_cpu[fr].append(1e6 * tf_sum[fr]['cpu_s'] / max(tf_sum[fr]['steps'], 1))
             ex_stats, ex_hist = exm.run(h, a.end, rho, a.every, modified_newton=False if a.exudyn_full_newton else None)
             if not ex_stats['ok']:
                 sys.exit('Exudyn did not finish the run')
             ex_us.append(1e6 * ex_stats['steps_s'] / ex_stats['steps'])
             ex_init.append(ex_stats['init_s'])
-            log(f'  run {k + 1}/{a.runs}: thermoflex {tf_us[-1]:.1f} us/step, Exudyn {ex_us[-1]:.1f} us/step')
+            ex_cpu.append(1e6 * ex_stats['cpu_s'] / ex_stats['steps'])
+            log(f'  run {k + 1}/{a.runs}: ' + ', '.join(f'thermoflex ({fr}) {tf_us[fr][-1]:.1f}' for fr in frames)
+                + f', Exudyn {ex_us[-1]:.1f} us/step')
     finally:
-        scene_file.unlink(missing_ok=True)
+        for f in scene_files.values():
+            f.unlink(missing_ok=True)
 
     # Differences at the common sample times.
-    t = tf_hist['time']
+    quantities = ('slider_position', 'rod_midspan_deflection_y', 'rod_midspan_deflection_z', 'rod_elongation')
     diffs = {}
-    for q in ('slider_position', 'rod_midspan_deflection_y', 'rod_midspan_deflection_z', 'rod_elongation'):
-        ex_q = np.interp(t, ex_hist['time'], ex_hist[q])
-        diffs[q] = (float(np.max(np.abs(tf_hist[q] - ex_q))), float(np.max(np.abs(tf_hist[q]))), float(np.max(np.abs(ex_q))))
-    crank_err = float(np.max(np.abs(np.interp(t, ex_hist['time'], ex_hist['crank_angle']) - mech['omega'] * t)))
-    tf_med, ex_med = statistics.median(tf_us), statistics.median(ex_us)
+    for fr in frames:
+        t = tf_hist[fr]['time']
+        for q in quantities:
+            ex_q = np.interp(t, ex_hist[fr]['time'], ex_hist[fr][q])
+            diffs[fr, q] = (float(np.max(np.abs(tf_hist[fr][q] - ex_q))), float(np.max(np.abs(tf_hist[fr][q]))), float(np.max(np.abs(ex_q))))
+    t_ex = ex_hist[frames[0]]['time']
+    crank_err = float(np.max(np.abs(ex_hist[frames[0]]['crank_angle'] - mech['omega'] * t_ex)))
+    ex_med = statistics.median(ex_us)
+    tf_med = {fr: statistics.median(v) for fr, v in tf_us.items()}
+    steps = tf_sum[frames[0]]['steps']
 
     cmd = ' '.join(['CARGO_TARGET_DIR=' + str(target), Path(sys.executable).as_posix(),
                     'benches/exudyn/compare.py'] + sys.argv[1:])
     import exudyn
+    try:
+        scene_name = scene_path.relative_to(REPO)
+    except ValueError:
+        scene_name = scene_path
+    cols = [f'thermoflex, {fr} frame' for fr in frames] + ['Exudyn']
     lines = [
-        f'Scene: `{scene_path.relative_to(REPO) if scene_path.is_absolute() and REPO in scene_path.parents else scene_path}` '
-        f'(r = {mech["r"]} m, Omega = {mech["omega"]} rad/s, e = {mech["e"]} m, slider {mech["slider_mass"]:.5f} kg), '
+        f'Scene `{scene_name}` (r = {mech["r"]} m, Ω = {mech["omega"]} rad/s, e = {mech["e"]} m, '
+        f'rod {fe_info["rod_mass_kg"]:.5f} kg, slider {mech["slider_mass"]:.5f} kg, crank {mech["crank_mass"]} kg), '
         f'{a.modes} fixed-interface modes + 6 interface coordinates in both '
-        f'(thermoflex p_f = {report["coordinates"]["p_f"]}, Exudyn modal coordinates = {exm.n_modes}), '
-        f'h = {h:g} s, {tf_sum["steps"]} steps to t = {a.end:g} s, generalized-alpha rho_inf = {rho}, '
-        f'modal damping ratio {a.damping:g}, no gravity, thermoflex body frame `{a.frame}`. Exudyn {exudyn.__version__}'
-        f'{" (full Newton)" if a.exudyn_full_newton else " (default settings: modified Newton)"}.',
+        f'(thermoflex p_f = {n_pf}, Exudyn modal coordinates = {exm.n_modes}), '
+        f'h = {h:g} s, {steps} steps to t = {a.end:g} s, generalized-α ρ∞ = {rho}, '
+        f'modal damping ratio {a.damping:g}, no gravity. Exudyn {exudyn.__version__}'
+        f'{", full Newton" if a.exudyn_full_newton else " with its default solver settings (modified Newton)"}; '
+        f'its rod frame is the end0 face (HCB with the first interface\'s rigid motion excluded).',
         '',
         f'Wall time per step, median of {a.runs} interleaved runs each:',
         '',
-        '| | thermoflex | Exudyn | Exudyn / thermoflex |',
-        '| --- | ---: | ---: | ---: |',
-        f'| µs per step | {tf_med:.1f} | {ex_med:.1f} | {ex_med / tf_med:.1f} |',
-        f'| s per simulated s | {tf_med * 1e-6 / h:.2f} | {ex_med * 1e-6 / h:.2f} | |',
-        f'| all runs, µs per step | {", ".join(f"{x:.0f}" for x in tf_us)} | {", ".join(f"{x:.0f}" for x in ex_us)} | |',
-        f'| Newton iterations / matrix updates (last run) | {tf_sum["newton"]["iterations"]} / {tf_sum["newton"]["jacobian_updates"]} '
-        f'| {ex_stats["newton_iterations"]} / {ex_stats["jacobians"]} | |',
+        '| | ' + ' | '.join(cols) + ' |',
+        '| --- |' + ' ---: |' * len(cols),
+        '| µs per step | ' + ' | '.join(f'{tf_med[fr]:.1f}' for fr in frames) + f' | {ex_med:.1f} |',
+        '| Exudyn / thermoflex | ' + ' | '.join(f'{ex_med / tf_med[fr]:.1f}' for fr in frames) + ' | 1 |',
+        '| CPU µs per step (process CPU time) | ' + ' | '.join(f'{statistics.median(tf_cpu[fr]):.1f}' for fr in frames)
+        + f' | {statistics.median(ex_cpu):.1f} |',
+        '| s per simulated s (wall) | ' + ' | '.join(f'{tf_med[fr] * 1e-6 / h:.2f}' for fr in frames) + f' | {ex_med * 1e-6 / h:.2f} |',
+        '| all runs, µs per step | ' + ' | '.join(', '.join(f'{x:.0f}' for x in tf_us[fr]) for fr in frames)
+        + ' | ' + ', '.join(f'{x:.0f}' for x in ex_us) + ' |',
+        '| Newton iterations / matrix updates (last run) | '
+        + ' | '.join(f'{tf_sum[fr]["newton"]["iterations"]} / {tf_sum[fr]["newton"]["jacobian_updates"]}' for fr in frames)
+        + f' | {ex_stats["newton_iterations"]} / {ex_stats["jacobians"]} |',
         '',
-        f'Exudyn solver initialisation (not in the per-step figure): {statistics.median(ex_init) * 1e3:.1f} ms; '
-        f'thermoflex: model build and consistent start outside its timed loop.',
+        f'Exudyn\'s solver initialisation is not in its per-step figure ({statistics.median(ex_init) * 1e3:.1f} ms); '
+        f'thermoflex\'s model build and consistent start are outside its timed loop.',
         '',
-        'Answers (every sample of the thermoflex history, Exudyn interpolated to its times):',
+        'Answers: max over the thermoflex history samples (every '
+        f'{a.every} steps) of |thermoflex − Exudyn| (Exudyn interpolated to the same times; deflections in the axes of '
+        'that thermoflex frame, relative to the chord between the joints):',
         '',
-        '| quantity | max abs difference | max abs thermoflex | max abs Exudyn |',
-        '| --- | ---: | ---: | ---: |',
+        '| quantity (m) | ' + ' | '.join(f'max diff, {fr} | max abs thermoflex, {fr}' for fr in frames) + f' | max abs Exudyn ({frames[-1]} axes) |',
+        '| --- |' + ' ---: | ---: |' * len(frames) + ' ---: |',
     ]
-    for q, (dmax, tmax, emax) in diffs.items():
-        lines.append(f'| {q} (m) | {dmax:.3e} | {tmax:.3e} | {emax:.3e} |')
+    for q in quantities:
+        lines.append(f'| {q} | ' + ' | '.join(f'{diffs[fr, q][0]:.3e} | {diffs[fr, q][1]:.3e}' for fr in frames)
+                     + f' | {diffs[frames[-1], q][2]:.3e} |')
     lines += [
         '',
-        f'Fixed-interface eigenfrequencies, max relative difference: {freq_dev:.1e} '
-        f'(thermoflex {", ".join(f"{x:.1f}" for x in tf_hz)} Hz).',
-        f'Exudyn crank angle against Omega t (velocity-level drive): max error {crank_err:.2e} rad.',
+        f'Fixed-interface eigenfrequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.1e} '
+        f'({", ".join(f"{x:.1f}" for x in tf_hz)} Hz).',
+        f'Exudyn crank angle against Ω t (velocity-level drive): max error {crank_err:.1e} rad.',
         '',
         'Command:',
         '',
@@ -442,12 +481,14 @@ def main():
     text = '\n'.join(lines)
     log('')
     log(text)
-    np.savez(out / 'histories.npz', **{'tf_' + k: v for k, v in tf_hist.items()}, **{'ex_' + k: v for k, v in ex_hist.items()})
+    arrays = {f'tf_{fr}_{k}': v for fr in frames for k, v in tf_hist[fr].items()}
+    arrays.update({f'ex_{fr}_{k}': v for fr in frames for k, v in ex_hist[fr].items()})
+    np.savez(out / 'histories.npz', **arrays)
     if a.md:
         md = Path(a.md)
         md.write_text('# thermoflex against Exudyn: scene (c), elastic rod\n\n'
                       f'Generated by `benches/exudyn/compare.py` on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())} '
-                      f'(shared 2-core machine; load average at the end {os.getloadavg()[0]:.1f}).\n\n' + text + '\n')
+                      f'(shared 2-core machine; 1-minute load average at the end {os.getloadavg()[0]:.1f}).\n\n' + text + '\n')
         log(f'\nwrote {md}')
 
 
