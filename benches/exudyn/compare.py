@@ -148,36 +148,62 @@ def closed_form_start(r, e, omega, p0_body, p1_body):
     return dict(L=L, xs=xs, A=A, R=R, v_frame=v_frame, w=w, v_slider=v_slider, slider=slider)
 
 
+# Exudyn's RBE2 static modes come first in its mode basis: boundary b's rigid motion
+# (translations x, y, z, then rotations about x, y, z at the face centroid) is modal
+# coordinate 6 b + k. Without the first boundary excluded, thermoflex's chord-frame reference
+# conditions are these coordinates held at zero: end0 translations and roll, end1 transverse
+# translations.
+CHORD_FIXED = [0, 1, 2, 3, 7, 8]
+
+
 class ExudynModel:
-    def __init__(self, fe_dir, modes, mech, damping):
+    """The rod in Exudyn, in one of two frames:
+
+    * `first_interface`: ComputeHurtyCraigBamptonModes with the first boundary's rigid motion
+      excluded (its default): 6 + MODES modal coordinates, the frame is the end0 face, as
+      thermoflex's `frame = "first_interface"`;
+    * `chord`: all 12 static modes kept (12 + MODES modal coordinates) and the 6 coordinates
+      CHORD_FIXED held at zero by coordinate constraints, which is thermoflex's chord frame.
+    """
+
+    def __init__(self, fe_dir, modes, mech, damping, frames):
         from exudyn.FEM import FEMinterface, HCBstaticModeSelection, ObjectFFRFreducedOrderInterface
         self.info, nodes, M, K = load_fe(fe_dir)
-        fem = FEMinterface()
-        fem.nodes = {'Position': nodes}
-        fem.massMatrix = M
-        fem.stiffnessMatrix = K
         ifs = self.info['interfaces']
         self.boundary = [list(ifs[0]['nodes']), list(ifs[1]['nodes'])]
+        self.cms, self.n_modes, self.n_free, self.damping_matrix, self.eigen_hz = {}, {}, {}, {}, None
         t0 = time.perf_counter()
-        fem.ComputeHurtyCraigBamptonModes(boundaryNodesList=self.boundary, nEigenModes=modes,
-                                          useSparseSolver=True,
-                                          computationMode=HCBstaticModeSelection.RBE2)
+        for frame in frames:
+            fem = FEMinterface()
+            fem.nodes = {'Position': nodes}
+            fem.massMatrix = M
+            fem.stiffnessMatrix = K
+            fem.ComputeHurtyCraigBamptonModes(boundaryNodesList=self.boundary, nEigenModes=modes,
+                                              useSparseSolver=True,
+                                              computationMode=HCBstaticModeSelection.RBE2,
+                                              excludeRigidBodyMotion=(frame == 'first_interface'))
+            self.eigen_hz = np.sort(np.asarray(fem.GetEigenFrequenciesHz()))
+            cms = ObjectFFRFreducedOrderInterface(fem)
+            self.cms[frame] = cms
+            self.n_modes[frame] = cms.nModes
+            fixed = CHORD_FIXED if frame == 'chord' else []
+            free = [k for k in range(cms.nModes) if k not in fixed]
+            self.n_free[frame] = len(free)
+            self.damping_matrix[frame] = None
+            if damping > 0:
+                # thermoflex's rule D = M V diag(2 zeta w) V^T M on the pencil of the free
+                # coordinates (the same pencil as thermoflex's in the same frame).
+                from scipy.linalg import eigh
+                Mr = cms.massMatrixReduced[np.ix_(free, free)]
+                Kr = cms.stiffnessMatrixReduced[np.ix_(free, free)]
+                lam, V = eigh(Kr, Mr)
+                MV = Mr @ V
+                D = np.zeros((cms.nModes, cms.nModes))
+                D[np.ix_(free, free)] = MV @ np.diag(2 * damping * np.sqrt(np.maximum(lam, 0))) @ MV.T
+                self.damping_matrix[frame] = D
         self.hcb_seconds = time.perf_counter() - t0
-        self.eigen_hz = np.sort(np.asarray(fem.GetEigenFrequenciesHz()))
-        self.cms = ObjectFFRFreducedOrderInterface(fem)
-        self.n_modes = self.cms.nModes
         self.nodes = nodes
         self.mech = mech
-        self.damping_matrix = None
-        if damping > 0:
-            # Modal damping zeta on every mode of Exudyn's reduced pencil (K_r, M_r), the same
-            # rule as thermoflex's D = M V diag(2 zeta w) V^T M, but on a different pencil
-            # (Exudyn's frame is the end0 face, thermoflex's the chord), so not identical.
-            from scipy.linalg import eigh
-            Mr, Kr = self.cms.massMatrixReduced, self.cms.stiffnessMatrixReduced
-            lam, V = eigh(Kr, Mr)
-            MV = Mr @ V
-            self.damping_matrix = MV @ np.diag(2 * damping * np.sqrt(np.maximum(lam, 0))) @ MV.T
         p0 = np.array(ifs[0]['master'])
         p1 = np.array(ifs[1]['master'])
         self.p0, self.p1 = p0, p1
@@ -187,7 +213,7 @@ class ExudynModel:
         self.xi = float((xp - p0) @ chord / (chord @ chord))
         self.probe_offset = xp - ((1 - self.xi) * p0 + self.xi * p1)  # body frame, ~0 on the axis
 
-    def run(self, h, end, rho, every, modified_newton=None):
+    def run(self, frame, h, end, rho, every, modified_newton=None):
         import exudyn as exu
         import exudyn.itemInterface as eii
         r, omega, e, m_s, m_c = (self.mech[k] for k in ('r', 'omega', 'e', 'slider_mass', 'crank_mass'))
@@ -218,13 +244,17 @@ class ExudynModel:
         A = st['A']
         w = st['w']
         v_frame = st['v_frame']
-        rod = self.cms.AddObjectFFRFreducedOrder(mbs, positionRef=list(st['R']), initialVelocity=list(v_frame),
+        rod = self.cms[frame].AddObjectFFRFreducedOrder(mbs, positionRef=list(st['R']), initialVelocity=list(v_frame),
                                                  rotationMatrixRef=A, initialAngularVelocity=list(w))
         o_rod = rod['oFFRFreducedOrder']
-        if self.damping_matrix is not None:
+        if self.damping_matrix[frame] is not None:
             mc = exu.MatrixContainer()
-            mc.SetWithDenseMatrix(self.damping_matrix, useDenseMatrix=False)
+            mc.SetWithDenseMatrix(self.damping_matrix[frame], useDenseMatrix=False)
             mbs.SetObjectParameter(o_rod, 'dampingMatrixReduced', mc)
+        if frame == 'chord':
+            for k in CHORD_FIXED:
+                m_q = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=rod['nGenericODE2'], coordinate=k))
+                mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[m_gc, m_q]))
         n_b0, n_b1 = len(self.boundary[0]), len(self.boundary[1])
         m_r0 = mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=o_rod, meshNodeNumbers=self.boundary[0],
                                                             weightingFactors=[1.0 / n_b0] * n_b0))
@@ -294,28 +324,17 @@ class ExudynModel:
         return stats, self.outputs(data)
 
     def outputs(self, d):
-        """Histories with the deflection in the axes of each thermoflex frame: `chord` (x
-        along the chord, roll from the first interface: Exudyn's frame is the end0 face, so its
-        y axis made normal to the chord) and `first_interface` (Exudyn's frame axes as they
-        are, the same frame as thermoflex's)."""
+        """Histories; the deflection in the rod frame's axes (the same frame as the
+        thermoflex run it is compared with), relative to the chord between the joints."""
         t = d['slider'][:, 0]
         p0, p1, pp = d['p0'][:, 1:4], d['p1'][:, 1:4], d['probe'][:, 1:4]
         rot = d['rot'][:, 1:10].reshape(-1, 3, 3)  # row-major A (body -> global)
         chord = p1 - p0
-        ex = chord / np.linalg.norm(chord, axis=1)[:, None]
-        y_body = rot[:, :, 1]
-        ey = y_body - (np.sum(y_body * ex, axis=1))[:, None] * ex
-        ey /= np.linalg.norm(ey, axis=1)[:, None]
-        axes = {'chord': (ey, np.cross(ex, ey)), 'first_interface': (rot[:, :, 1], rot[:, :, 2])}
         wv = pp - ((1 - self.xi) * p0 + self.xi * p1)
-        common = {'time': t, 'crank_angle': d['crank'][:, 1], 'slider_position': d['slider'][:, 1],
-                  'rod_elongation': np.linalg.norm(chord, axis=1) - np.linalg.norm(self.p1 - self.p0)}
-        res = {}
-        for frame, (ay, az) in axes.items():
-            res[frame] = dict(common,
-                              rod_midspan_deflection_y=np.sum(wv * ay, axis=1) - self.probe_offset[1],
-                              rod_midspan_deflection_z=np.sum(wv * az, axis=1) - self.probe_offset[2])
-        return res
+        return {'time': t, 'crank_angle': d['crank'][:, 1], 'slider_position': d['slider'][:, 1],
+                'rod_midspan_deflection_y': np.sum(wv * rot[:, :, 1], axis=1) - self.probe_offset[1],
+                'rod_midspan_deflection_z': np.sum(wv * rot[:, :, 2], axis=1) - self.probe_offset[2],
+                'rod_elongation': np.linalg.norm(chord, axis=1) - np.linalg.norm(self.p1 - self.p0)}
 
 
 # --------------------------------------------------------------------------------------
@@ -379,16 +398,19 @@ def main():
                     slider_mass=mechd.get('slider_mass', 0.5 * fe_info['rod_mass_kg']),
                     crank_mass=mechd.get('crank_mass', 0.5))
         log(f'Exudyn: Hurty-Craig-Bampton modes ({a.modes} eigen + static, RBE2) ...')
-        exm = ExudynModel(out / 'fe', a.modes, mech, a.damping)
-        log(f'  {exm.n_modes} Exudyn modal coordinates (thermoflex p_f: {n_pf}), HCB {exm.hcb_seconds:.1f} s')
+        exm = ExudynModel(out / 'fe', a.modes, mech, a.damping, frames)
+        log('  Exudyn modal coordinates ' + ', '.join(f'{fr}: {exm.n_modes[fr]} ({exm.n_free[fr]} free)' for fr in frames)
+            + f'; thermoflex p_f: {n_pf}; HCB {exm.hcb_seconds:.1f} s')
         freq_dev = float(np.max(np.abs(exm.eigen_hz - tf_hz) / tf_hz))
         log(f'  fixed-interface frequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.2e}')
 
         tf_us = {fr: [] for fr in frames}
         tf_cpu = {fr: [] for fr in frames}
-        ex_cpu = []
-        tf_sum, tf_hist = {}, {}
-        ex_us, ex_init = [], []
+        ex_us = {fr: [] for fr in frames}
+        ex_cpu = {fr: [] for fr in frames}
+        ex_init = []
+        tf_sum, tf_hist, ex_stats, ex_hist = {}, {}, {}, {}
+        newton = False if a.exudyn_full_newton else None
         for k in range(a.runs):
             for fr in frames:
                 tf_sum[fr], tf_hist[fr] = run_thermoflex(tf, scene_files[fr], out / f'body_{fr}' / 'body.tfbody', out / f'tf_{fr}_run{k}')
@@ -396,14 +418,14 @@ def main():
                     sys.exit(f'thermoflex ({fr}) did not finish: {tf_sum[fr]["error"]}')
                 tf_us[fr].append(tf_sum[fr]['us_per_step'])
                 tf_cpu[fr].append(1e6 * tf_sum[fr]['cpu_s'] / max(tf_sum[fr]['steps'], 1))
-            ex_stats, ex_hist = exm.run(h, a.end, rho, a.every, modified_newton=False if a.exudyn_full_newton else None)
-            if not ex_stats['ok']:
-                sys.exit('Exudyn did not finish the run')
-            ex_us.append(1e6 * ex_stats['steps_s'] / ex_stats['steps'])
-            ex_init.append(ex_stats['init_s'])
-            ex_cpu.append(1e6 * ex_stats['cpu_s'] / ex_stats['steps'])
-            log(f'  run {k + 1}/{a.runs}: ' + ', '.join(f'thermoflex ({fr}) {tf_us[fr][-1]:.1f}' for fr in frames)
-                + f', Exudyn {ex_us[-1]:.1f} us/step')
+                ex_stats[fr], ex_hist[fr] = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton)
+                if not ex_stats[fr]['ok']:
+                    sys.exit(f'Exudyn ({fr}) did not finish the run')
+                ex_us[fr].append(1e6 * ex_stats[fr]['steps_s'] / ex_stats[fr]['steps'])
+                ex_cpu[fr].append(1e6 * ex_stats[fr]['cpu_s'] / ex_stats[fr]['steps'])
+                ex_init.append(ex_stats[fr]['init_s'])
+            log(f'  run {k + 1}/{a.runs}: ' + ', '.join(f'{fr}: thermoflex {tf_us[fr][-1]:.1f}, Exudyn {ex_us[fr][-1]:.1f}' for fr in frames)
+                + ' us/step')
     finally:
         for f in scene_files.values():
             f.unlink(missing_ok=True)
@@ -417,9 +439,8 @@ def main():
             ex_q = np.interp(t, ex_hist[fr]['time'], ex_hist[fr][q])
             diffs[fr, q] = (float(np.max(np.abs(tf_hist[fr][q] - ex_q))), float(np.max(np.abs(tf_hist[fr][q]))), float(np.max(np.abs(ex_q))))
     t_ex = ex_hist[frames[0]]['time']
-    crank_err = float(np.max(np.abs(ex_hist[frames[0]]['crank_angle'] - mech['omega'] * t_ex)))
-    ex_med = statistics.median(ex_us)
-    tf_med = {fr: statistics.median(v) for fr, v in tf_us.items()}
+    crank_err = max(float(np.max(np.abs(ex_hist[fr]['crank_angle'] - mech['omega'] * ex_hist[fr]['time']))) for fr in frames)
+    med = lambda v: statistics.median(v)
     steps = tf_sum[frames[0]]['steps']
 
     cmd = ' '.join(['CARGO_TARGET_DIR=' + str(target), Path(sys.executable).as_posix(),
@@ -429,45 +450,55 @@ def main():
         scene_name = scene_path.relative_to(REPO)
     except ValueError:
         scene_name = scene_path
-    cols = [f'thermoflex, {fr} frame' for fr in frames] + ['Exudyn']
+    frame_desc = {
+        'chord': 'chord frame: thermoflex `frame = "chord"` (the scene default); Exudyn with all 12 RBE2 static '
+                 f'modes kept and modal coordinates {CHORD_FIXED} (end0 translations and roll, end1 transverse '
+                 'translations) held at zero by coordinate constraints',
+        'first_interface': 'first-interface frame: thermoflex `frame = "first_interface"`; Exudyn\'s default '
+                           'HCB (first boundary\'s rigid motion excluded), so its frame is the end0 face',
+    }
     lines = [
         f'Scene `{scene_name}` (r = {mech["r"]} m, Ω = {mech["omega"]} rad/s, e = {mech["e"]} m, '
         f'rod {fe_info["rod_mass_kg"]:.5f} kg, slider {mech["slider_mass"]:.5f} kg, crank {mech["crank_mass"]} kg), '
-        f'{a.modes} fixed-interface modes + 6 interface coordinates in both '
-        f'(thermoflex p_f = {n_pf}, Exudyn modal coordinates = {exm.n_modes}), '
+        f'{a.modes} fixed-interface modes + 6 interface coordinates (thermoflex p_f = {n_pf}), '
         f'h = {h:g} s, {steps} steps to t = {a.end:g} s, generalized-α ρ∞ = {rho}, '
         f'modal damping ratio {a.damping:g}, no gravity. Exudyn {exudyn.__version__}'
-        f'{", full Newton" if a.exudyn_full_newton else " with its default solver settings (modified Newton)"}; '
-        f'its rod frame is the end0 face (HCB with the first interface\'s rigid motion excluded).',
+        f'{", full Newton" if a.exudyn_full_newton else " with its default solver settings (modified Newton)"}. '
+        'Both tools run the same rod in the same frame, in each of two frames:',
+        '',
+    ] + [f'* {frame_desc[fr]} (Exudyn: {exm.n_modes[fr]} modal coordinates, {exm.n_free[fr]} free).' for fr in frames] + [
         '',
         f'Wall time per step, median of {a.runs} interleaved runs each:',
         '',
-        '| | ' + ' | '.join(cols) + ' |',
-        '| --- |' + ' ---: |' * len(cols),
-        '| µs per step | ' + ' | '.join(f'{tf_med[fr]:.1f}' for fr in frames) + f' | {ex_med:.1f} |',
-        '| Exudyn / thermoflex | ' + ' | '.join(f'{ex_med / tf_med[fr]:.1f}' for fr in frames) + ' | 1 |',
-        '| CPU µs per step (process CPU time) | ' + ' | '.join(f'{statistics.median(tf_cpu[fr]):.1f}' for fr in frames)
-        + f' | {statistics.median(ex_cpu):.1f} |',
-        '| s per simulated s (wall) | ' + ' | '.join(f'{tf_med[fr] * 1e-6 / h:.2f}' for fr in frames) + f' | {ex_med * 1e-6 / h:.2f} |',
-        '| all runs, µs per step | ' + ' | '.join(', '.join(f'{x:.0f}' for x in tf_us[fr]) for fr in frames)
-        + ' | ' + ', '.join(f'{x:.0f}' for x in ex_us) + ' |',
-        '| Newton iterations / matrix updates (last run) | '
-        + ' | '.join(f'{tf_sum[fr]["newton"]["iterations"]} / {tf_sum[fr]["newton"]["jacobian_updates"]}' for fr in frames)
-        + f' | {ex_stats["newton_iterations"]} / {ex_stats["jacobians"]} |',
+        '| frame | thermoflex µs/step | Exudyn µs/step | Exudyn / thermoflex | CPU µs/step thermoflex / Exudyn '
+        '| all runs thermoflex | all runs Exudyn | Newton iterations / matrix updates thermoflex; Exudyn (last run) |',
+        '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+    ]
+    for fr in frames:
+        lines.append(
+            f'| {fr} | {med(tf_us[fr]):.1f} | {med(ex_us[fr]):.1f} | {med(ex_us[fr]) / med(tf_us[fr]):.1f} '
+            f'| {med(tf_cpu[fr]):.1f} / {med(ex_cpu[fr]):.1f} '
+            f'| {", ".join(f"{x:.0f}" for x in tf_us[fr])} | {", ".join(f"{x:.0f}" for x in ex_us[fr])} '
+            f'| {tf_sum[fr]["newton"]["iterations"]} / {tf_sum[fr]["newton"]["jacobian_updates"]}; '
+            f'{ex_stats[fr]["newton_iterations"]} / {ex_stats[fr]["jacobians"]} |')
+    lines += [
         '',
-        f'Exudyn\'s solver initialisation is not in its per-step figure ({statistics.median(ex_init) * 1e3:.1f} ms); '
-        f'thermoflex\'s model build and consistent start are outside its timed loop.',
+        f'Exudyn\'s solver initialisation is not in its per-step figure ({med(ex_init) * 1e3:.1f} ms); '
+        'thermoflex\'s model build and consistent start are outside its timed loop. '
+        f'Wall seconds per simulated second = µs/step × 1e-6 / h (µs/step ÷ {h * 1e6:g} here).',
         '',
         'Answers: max over the thermoflex history samples (every '
-        f'{a.every} steps) of |thermoflex − Exudyn| (Exudyn interpolated to the same times; deflections in the axes of '
-        'that thermoflex frame, relative to the chord between the joints):',
+        f'{a.every} steps) of |thermoflex − Exudyn| (Exudyn interpolated to the same times; deflections in the rod '
+        'frame\'s y and z axes, relative to the chord between the joints, defined as thermoflex\'s '
+        '`rod_midspan_deflection_y/z`):',
         '',
-        '| quantity (m) | ' + ' | '.join(f'max diff, {fr} | max abs thermoflex, {fr}' for fr in frames) + f' | max abs Exudyn ({frames[-1]} axes) |',
-        '| --- |' + ' ---: | ---: |' * len(frames) + ' ---: |',
+        '| frame | quantity (m) | max abs difference | max abs thermoflex | max abs Exudyn |',
+        '| --- | --- | ---: | ---: | ---: |',
     ]
-    for q in quantities:
-        lines.append(f'| {q} | ' + ' | '.join(f'{diffs[fr, q][0]:.3e} | {diffs[fr, q][1]:.3e}' for fr in frames)
-                     + f' | {diffs[frames[-1], q][2]:.3e} |')
+    for fr in frames:
+        for q in quantities:
+            dmax, tmax, emax = diffs[fr, q]
+            lines.append(f'| {fr} | {q} | {dmax:.3e} | {tmax:.3e} | {emax:.3e} |')
     lines += [
         '',
         f'Fixed-interface eigenfrequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.1e} '
