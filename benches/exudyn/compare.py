@@ -318,8 +318,15 @@ class ExudynModel:
         c2 = time.process_time()
         solver.FinalizeSolver(mbs, s)
         it = solver.it
+        timer = {}
+        for line in str(solver.timer).splitlines():
+            k, _, v = line.partition('=')
+            try:
+                timer[k.strip()] = float(v)
+            except ValueError:
+                pass
         stats = dict(newton_iterations=int(it.newtonStepsCount), jacobians=int(it.newtonJacobiCount),
-                     init_s=t1 - t0, steps_s=t2 - t1, cpu_s=c2 - c1, ok=bool(ok), steps=n_steps)
+                     init_s=t1 - t0, steps_s=t2 - t1, cpu_s=c2 - c1, timer=timer, ok=bool(ok), steps=n_steps)
         data = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in sens.items()}
         return stats, self.outputs(data)
 
@@ -481,6 +488,12 @@ def main():
             f'| {", ".join(f"{x:.0f}" for x in tf_us[fr])} | {", ".join(f"{x:.0f}" for x in ex_us[fr])} '
             f'| {tf_sum[fr]["newton"]["iterations"]} / {tf_sum[fr]["newton"]["jacobian_updates"]}; '
             f'{ex_stats[fr]["newton_iterations"]} / {ex_stats[fr]["jacobians"]} |')
+    for fr in frames:
+        tm = {k: v for k, v in ex_stats[fr]['timer'].items() if k not in ('total', 'useTimer', 'totalJacobian') and v > 0}
+        top = sorted(tm.items(), key=lambda kv: -kv[1])[:5]
+        tot = sum(tm.values())
+        lines += ['', f'Exudyn\'s own solver timer, {fr} frame, last run (share of {tot:.2f} s): '
+                  + ', '.join(f'{k} {100 * v / tot:.0f} %' for k, v in top) + '.']
     lines += [
         '',
         f'Exudyn\'s solver initialisation is not in its per-step figure ({med(ex_init) * 1e3:.1f} ms); '
