@@ -11,14 +11,16 @@ Run from the repository root with a Python that has exudyn, numpy and scipy:
         --modes 14 --end 0.1 --runs 3
 
 Options: --scene (default scenes/slider_crank_elastic.toml), --modes, --step (default the
-scene's), --end, --runs, --damping (modal damping ratio, default 0 in both; see README),
---out (work folder, default $CARGO_TARGET_DIR/exudyn-compare), --md (Markdown table,
-default benches/exudyn/results.md; '' for none), --no-build.
+scene's), --end, --runs, --damping (modal damping ratio in both, default 0), --every,
+--frame chord|first_interface|both (default both), --exudyn-full-newton, --out (work
+folder, default $CARGO_TARGET_DIR/exudyn-compare), --md (Markdown table, default
+benches/exudyn/results.md; '' for none), --no-build.
 
-The Exudyn model (see README.md for the mapping): rod = ObjectFFRFreducedOrder from
-Hurty-Craig-Bampton modes with RBE2 end faces (ComputeHurtyCraigBamptonModes, first
-interface's rigid motion excluded, so 6 static + MODES eigen modes, the same space as
-thermoflex's 6 interface + MODES fixed-interface coordinates); crank = rigid body on a
+Each thermoflex frame is compared with Exudyn in the same frame (README.md explains why the
+frame matters): `first_interface` = Exudyn's default Hurty-Craig-Bampton basis (RBE2 end
+faces, the first boundary's rigid motion excluded: 6 static + MODES eigenmodes, frame = end0
+face); `chord` = all 12 static modes with thermoflex's six chord reference coordinates held
+at zero by coordinate constraints. Rod = ObjectFFRFreducedOrder; crank = rigid body on a
 revolute joint about global x (ObjectJointGeneric) driven at constant speed by a
 velocity-level coordinate constraint on its first Tait-Bryan angle; spherical joint
 crank-rod (MarkerSuperElementPosition on the end0 face nodes); universal joint rod-slider
