@@ -162,13 +162,20 @@ class RodFMU:
 class ExternalLoop:
     """The crank, the slider and the joints around the rod FMU."""
 
-    def __init__(self, rod, scene, k=1e8):
+    def __init__(self, rod, scene, k=1e8, given=None):
+        """`given`: an initial state made elsewhere (the monolithic model's consistent one,
+        as `thermoflex study` passes it), a dict with `start` (FMU start values by name),
+        `slider` ([x_s, v_s]) and `rod_axis` (the universal joint's rod-side axis, global);
+        without it the loop sets up its own (undeformed rod, rigid-body velocities)."""
         self.rod, self.scene = rod, scene
         m_s = scene.slider_mass
         self.k = k
         self.c = 2.0 * math.sqrt(k * m_s)  # critical for the slider mass; τ = c/k
         self.max_force = [0.0, 0.0]
-        self.initial_state()
+        if given is None:
+            self.initial_state()
+        else:
+            self.start_from(given["start"], given["slider"], np.array(given["rod_axis"], dtype=float))
         L = self.length
         self.k_rot = 1e-4 * k * L * L  # ~500× the torsional stiffness GJ/L of the default rod
         self.c_rot = self.k_rot * self.c / k
@@ -208,10 +215,17 @@ class ExternalLoop:
             start[f"omega0[{i + 1}]"] = omega_body[i]
         for i in range(4):
             start[f"theta0[{i + 1}]"] = q[i]
-        rod.start(start, inputs0)
-        self.y0 = np.concatenate([np.array(rod.get(rod.state_names)), [x_s, v_s]])
-        (_, _, _, rot1) = rod.markers(0.0, self.y0[:rod.n])[1]
-        self.axis_rod = rot1.T @ y  # rod-side cross axis in marker-2 axes
+        self.start_from(start, (x_s, v_s), y)
+
+    def start_from(self, start, slider, rod_axis):
+        """Start the FMU from `start` (values by name), the slider from (x_s, v_s), with the
+        universal joint's rod-side axis `rod_axis` (global, at t = 0)."""
+        rod = self.rod
+        rod.start(start, {k: f(0.0) for k, f in self.scene.patch_inputs.items()})
+        self.y0 = np.concatenate([np.array(rod.get(rod.state_names)), [float(slider[0]), float(slider[1])]])
+        (p0, _, _, _), (p1, _, _, rot1) = rod.markers(0.0, self.y0[:rod.n])
+        self.length = float(np.linalg.norm(p1 - p0))
+        self.axis_rod = rot1.T @ rod_axis  # rod-side cross axis in marker-2 axes
         self.theta = [i for i, n in enumerate(rod.state_names) if n.startswith("theta[")]
         nominals = np.zeros(rod.n)
         rod.fmu.getNominalsOfContinuousStates(_ptr(nominals), rod.n)

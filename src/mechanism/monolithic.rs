@@ -179,3 +179,76 @@ pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {
 pub fn solver<'m>(scene: &Scene, model: &'m SceneModel) -> Result<GeneralizedAlpha<'m>, RunError> {
     Ok(GeneralizedAlpha::new(&model.mechanism, scene.solver.step, scene.solver.rho_inf, SolverOptions::default())?)
 }
+
+/// The initial state of an *external* crank-slider loop around the scene's rod FMU (a host
+/// that owns the crank, the slider and spring-damper joints: `thermoflex check`, and the FMU
+/// path of `thermoflex study` through examples/study_fmu_cvode.py), taken from this model's
+/// consistent initial state so that the loop and the monolithic run start alike.
+#[derive(Clone, Debug)]
+pub struct LoopStart {
+    /// FMU start values by variable name: R0, R_dot0, omega0, theta0, p_f0, p_f_dot0, z0, g.
+    pub start_values: Vec<(String, f64)>,
+    /// Slider position and velocity along the rail, m and m/s.
+    pub slider: [f64; 2],
+    /// The universal joint's rod-side axis at t = 0 (the rod's body y), global axes.
+    pub rod_axis: [f64; 3],
+    /// Slider mass of this model, kg (the scene's, or half the rod's).
+    pub slider_mass: f64,
+}
+
+impl LoopStart {
+    /// As JSON: `{"start": {name: value}, "slider": [x, v], "rod_axis": [..], "slider_mass": m}`
+    /// (what examples/study_fmu_cvode.py reads with `--start`).
+    pub fn to_json(&self) -> String {
+        let start: serde_json::Map<String, serde_json::Value> =
+            self.start_values.iter().map(|(k, v)| (k.clone(), serde_json::Value::from(*v))).collect();
+        serde_json::json!({
+            "start": start,
+            "slider": self.slider,
+            "rod_axis": self.rod_axis,
+            "slider_mass": self.slider_mass,
+        })
+        .to_string()
+    }
+}
+
+/// The external loop's start for `model` (built from `scene` and `rb` by [`build`]).
+pub fn loop_start(scene: &Scene, rb: &ReducedBody, model: &SceneModel) -> Result<LoopStart, RunError> {
+    let solver0 = solver(scene, model)?;
+    let c0 = solver0.config(ROD);
+    let q = c0.rot.quaternion();
+    let mut v: Vec<(String, f64)> = Vec::new();
+    for i in 0..3 {
+        v.push((format!("R0[{}]", i + 1), c0.r[i]));
+        v.push((format!("R_dot0[{}]", i + 1), c0.r_dot[i]));
+        v.push((format!("omega0[{}]", i + 1), c0.omega[i]));
+    }
+    for (i, x) in [q.w, q.i, q.j, q.k].iter().enumerate() {
+        v.push((format!("theta0[{}]", i + 1), *x));
+    }
+    for (i, (p, pd)) in c0.p_f.iter().zip(c0.p_f_dot).enumerate() {
+        v.push((format!("p_f0[{}]", i + 1), *p));
+        v.push((format!("p_f_dot0[{}]", i + 1), *pd));
+    }
+    // Thermal start state: this model's consistent z(0).
+    for (i, z) in solver0.first_order_states_of(ROD).iter().enumerate() {
+        v.push((format!("z0[{}]", i + 1), *z));
+    }
+    let g = match (rb.effects.gravity, scene.loads.gravity) {
+        (true, Some(g)) => g,
+        _ => [0.0; 3],
+    };
+    for (i, gi) in g.iter().enumerate() {
+        v.push((format!("g[{}]", i + 1), *gi));
+    }
+    let slider = solver0.config(SLIDER);
+    let axis = c0.rot * Vector3::y();
+    let spec = scene.mechanism.as_ref().ok_or_else(|| RunError::NoMechanism(scene.name.clone()))?;
+    let MechanismSpec::SliderCrank { slider_mass, .. } = *spec;
+    Ok(LoopStart {
+        start_values: v,
+        slider: [slider.r.x, slider.r_dot.x],
+        rod_axis: [axis.x, axis.y, axis.z],
+        slider_mass: slider_mass.unwrap_or(0.5 * crate::body::Body::mass(&model.rod)),
+    })
+}

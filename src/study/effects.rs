@@ -103,13 +103,9 @@ fn variant(scene: &Scene, base_dir: &Path, end_time: f64, cache: &mut Vec<(Effec
         let h = scene.solver.step;
         let interval = 10.0 * h;
         let settings = RunSettings {
-            basis: super::Basis {
-                structural_modes: scene.reduction.structural_modes,
-                thermal_modes: scene.reduction.thermal_modes,
-                thermal_constraint_modes: scene.reduction.thermal_constraint_modes,
-                thermally_induced_modes: scene.reduction.thermally_induced_modes,
-            },
+            basis: super::fmu::scene_basis(scene),
             step: h,
+            path: super::RunPath::Monolithic,
         };
         let t0 = Instant::now();
         let run = run_monolithic(scene, &rb, settings, end_time, interval).map_err(|e: StudyError| e.to_string())?;

@@ -5,7 +5,8 @@
 //! measures its CPU time and its error on the named quantities against a *reference run*
 //! (richest basis, finest step) and, for the temperature field and the static thermal
 //! deformation, against the *full-order FE model* ([`full_order`]). [`report`] writes the
-//! CSV, the Markdown table and the log-log plot; [`effects`] prices each effect.
+//! CSV, the Markdown table and the log-log plot; [`effects`] prices each effect; [`fmu`]
+//! adds the FMU path (the scene's rod FMU in an external loop under fmpy's CVode).
 //!
 //! Each basis is reduced once and serves every step run on it; bases are worked off in
 //! parallel (one thread per core, `std::thread::scope`). CPU time is the thread CPU time of
@@ -13,6 +14,7 @@
 //! charge each other; the offline reduction time is reported apart.
 
 pub mod effects;
+pub mod fmu;
 pub mod full_order;
 pub mod report;
 
@@ -24,6 +26,7 @@ use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+pub use fmu::{FmuOptions, FmuPath};
 pub use full_order::FullOrder;
 
 /// Why a study could not be run.
@@ -63,12 +66,32 @@ impl std::fmt::Display for Basis {
     }
 }
 
-/// One run: a basis and a step.
+/// How a run integrates the scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunPath {
+    /// The monolithic generalized-α solver at the run's step.
+    Monolithic,
+    /// The rod FMU in the external crank-slider loop under fmpy's CVode (BDF) at `rtol`.
+    FmuCvode { rtol: f64 },
+}
+
+impl RunPath {
+    /// The CSV's `path` column.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RunPath::Monolithic => "monolithic",
+            RunPath::FmuCvode { .. } => "fmu-cvode",
+        }
+    }
+}
+
+/// One run: a basis, a step and a path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunSettings {
     pub basis: Basis,
-    /// Monolithic time step h, s.
+    /// Monolithic time step h, s (NaN on the FMU path: CVode chooses its steps).
     pub step: f64,
+    pub path: RunPath,
 }
 
 /// The quantities whose errors the study reports, in column order.
@@ -97,6 +120,9 @@ pub struct RunResult {
     /// Why the run failed (the solver diverged, say): such a run has no samples and
     /// infinite errors, and stays in the table as a finding.
     pub failure: Option<String>,
+    /// FMU path: the joints' stretch (max|F_pin| + max|F_slider|)/k, m — the floor under
+    /// its slider and deflection errors.
+    pub joint_stretch: Option<f64>,
 }
 
 /// A run's errors.
@@ -127,6 +153,10 @@ pub struct StudyOptions {
     pub interval: f64,
     /// Worker threads.
     pub threads: usize,
+    /// The FMU path: run (its tolerances) or skipped (why).
+    pub fmu: FmuPath,
+    /// CVode tolerances the FMU path runs at when it is enabled.
+    pub fmu_tolerances: Vec<f64>,
 }
 
 /// Everything a study measured.
@@ -139,7 +169,7 @@ pub struct Study {
     pub errors: Vec<RunErrors>,
     /// CPU time of the full-order transient reference, s.
     pub full_order_seconds: f64,
-    /// Why the FMU path was not run (None when it was).
+    /// Why the FMU path was not run (None when it was; failed tolerances are failed rows).
     pub fmu_skipped: Option<String>,
 }
 
@@ -165,7 +195,7 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
         thermal_constraint_modes: true,
         thermally_induced_modes: true,
     };
-    let mut bases = vec![reference];
+    let mut bases = vec![reference, fmu::scene_basis(scene)];
     let mut push = |b: Basis| {
         if !bases.contains(&b) {
             bases.push(b);
@@ -187,7 +217,10 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
         push(Basis { structural_modes: f, thermal_modes: t, thermally_induced_modes: false, ..reference });
     }
     let coarse = steps[0];
-    let basis_steps = if quick { vec![coarse, h0] } else { vec![8.0 * h0, 2.0 * h0] };
+    // Every basis also runs at the reference step, so that its errors there are the
+    // basis's alone (at a coarser step the step's error hides the basis's).
+    let finest = steps.iter().copied().fold(f64::INFINITY, f64::min);
+    let basis_steps = if quick { vec![coarse, h0] } else { vec![8.0 * h0, 2.0 * h0, finest] };
     StudyOptions {
         bases,
         steps,
@@ -195,6 +228,8 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
         end_time: scene.solver.end_time,
         interval: coarse,
         threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(2),
+        fmu: FmuPath::Skip("not requested".into()),
+        fmu_tolerances: if quick { vec![1e-3, 1e-5] } else { vec![1e-3, 1e-4, 1e-5, 1e-6] },
     }
 }
 
@@ -288,6 +323,7 @@ pub fn run_monolithic(
         final_p_t,
         static_deformation,
         failure: None,
+        joint_stretch: None,
     })
 }
 
@@ -369,7 +405,19 @@ pub fn run(
         .enumerate()
         .map(|(i, _)| (i, if i == 0 { sorted_fine_first(&options.steps) } else { options.basis_steps.clone() }))
         .collect();
-    let total: usize = jobs.iter().map(|(_, s)| s.len()).sum::<usize>() + 1;
+    // The FMU path: package once here (a reduction and a zip), then one job per tolerance.
+    let (prepared, mut fmu_skipped) = match &options.fmu {
+        FmuPath::Skip(why) => (None, Some(why.clone())),
+        FmuPath::Run(o) => match fmu::prepare(scene, base_dir, o) {
+            Ok(p) => (Some((p, o)), None),
+            Err(why) => (None, Some(format!("could not prepare the FMU: {why}"))),
+        },
+    };
+    let fmu_jobs: &[f64] = if prepared.is_some() { &options.fmu_tolerances } else { &[] };
+    if prepared.is_some() && fmu_jobs.is_empty() {
+        fmu_skipped = Some("no CVode tolerances given".into());
+    }
+    let total: usize = jobs.iter().map(|(_, s)| s.len()).sum::<usize>() + 1 + fmu_jobs.len();
     let done = AtomicUsize::new(0);
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, RunResult)>> = Mutex::new(Vec::new());
@@ -404,14 +452,22 @@ pub fn run(
                         continue;
                     }
                     if k > jobs.len() {
-                        return;
+                        let Some((p, o)) = &prepared else { return };
+                        let Some(&rtol) = fmu_jobs.get(k - jobs.len() - 1) else { return };
+                        let r = fmu::run_one(p, o, rtol, options.end_time, options.interval);
+                        let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+                        progress(d, total, &format!("FMU under CVode, rtol {rtol:.0e}"));
+                        if let Ok(mut v) = results.lock() {
+                            v.push((options.bases.len(), r));
+                        }
+                        continue;
                     }
                     let (bi, steps) = &jobs[k];
                     let basis = options.bases[*bi];
                     let outcome = reduce_basis(scene, base_dir, &basis).and_then(|(rb, red_s)| {
                         let mut out = Vec::new();
                         for &h in steps {
-                            let settings = RunSettings { basis, step: h };
+                            let settings = RunSettings { basis, step: h, path: RunPath::Monolithic };
                             let mut r = match run_monolithic(scene, &rb, settings, options.end_time, options.interval) {
                                 Ok(r) => r,
                                 Err(StudyError::Run { source, .. }) => failed_run(settings, &rb, source.to_string()),
@@ -444,8 +500,13 @@ pub fn run(
         return Err(e);
     }
     let mut runs = results.into_inner().map_err(|_| StudyError::Setup("a worker panicked".into()))?;
-    // Order: by basis in sweep order, then finest step first; the reference is first.
-    runs.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.settings.step.total_cmp(&b.1.settings.step)));
+    // Order: by basis in sweep order, then finest step first; the reference is first; the
+    // FMU rows last, loosest tolerance first.
+    let key = |r: &RunResult| match r.settings.path {
+        RunPath::Monolithic => r.settings.step,
+        RunPath::FmuCvode { rtol } => -rtol,
+    };
+    runs.sort_by(|a, b| a.0.cmp(&b.0).then(key(&a.1).total_cmp(&key(&b.1))));
     let runs: Vec<RunResult> = runs.into_iter().map(|(_, r)| r).collect();
     let (full, full_order_seconds) = match full_slot.into_inner().ok().flatten() {
         Some((Ok(f), s)) => (Some(f), s),
@@ -454,7 +515,7 @@ pub fn run(
     };
     let reference = runs
         .iter()
-        .find(|r| r.settings.basis == options.bases[0] && r.settings.step == h_ref)
+        .find(|r| r.settings.path == RunPath::Monolithic && r.settings.basis == options.bases[0] && r.settings.step == h_ref)
         .ok_or_else(|| StudyError::Setup("the reference run is missing".into()))?;
     if let Some(why) = &reference.failure {
         return Err(StudyError::Setup(format!("the reference run failed: {why}")));
@@ -466,7 +527,7 @@ pub fn run(
         runs,
         errors,
         full_order_seconds,
-        fmu_skipped: Some(fmu_skip_reason()),
+        fmu_skipped,
     })
 }
 
@@ -482,6 +543,7 @@ fn failed_run(settings: RunSettings, rb: &ReducedBody, why: String) -> RunResult
         final_p_t: Vec::new(),
         static_deformation: DVector::zeros(0),
         failure: Some(why),
+        joint_stretch: None,
     }
 }
 
@@ -489,11 +551,4 @@ fn sorted_fine_first(steps: &[f64]) -> Vec<f64> {
     let mut s = steps.to_vec();
     s.sort_by(f64::total_cmp);
     s
-}
-
-/// Why the FMU path (fmpy CVode) is not part of this study.
-fn fmu_skip_reason() -> String {
-    "the per-scene rod FMU (`thermoflex fmu SCENE`, branch fmirod) and its fmpy crank-slider \
-     loop were not available to this build of the study"
-        .into()
 }

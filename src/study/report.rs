@@ -2,7 +2,7 @@
 //! cheapest run within each error budget), and `study.png` / `study.svg` (error against CPU
 //! time, log-log, Pareto front marked).
 
-use super::{ERROR_QUANTITIES, RunErrors, RunResult, Study, StudyError};
+use super::{ERROR_QUANTITIES, RunErrors, RunPath, RunResult, Study, StudyError};
 use crate::output::plot::{loglog_plot, pareto_front};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -16,6 +16,7 @@ pub fn csv_columns() -> Vec<String> {
         "thermal_constraint_modes",
         "thermally_induced_modes",
         "step",
+        "rtol",
         "n_states",
         "cpu_seconds",
         "reduction_cpu_seconds",
@@ -26,24 +27,35 @@ pub fn csv_columns() -> Vec<String> {
     c.extend(ERROR_QUANTITIES.iter().map(|q| format!("err_{q}")));
     c.push("err_temperature_field_vs_fe".into());
     c.push("err_thermal_deformation_vs_fe".into());
+    c.push("joint_stretch".into());
     c
 }
 
 fn csv_row(r: &RunResult, e: &RunErrors) -> String {
     let b = &r.settings.basis;
+    // Empty cells where a column does not apply (the step of a CVode run, the tolerance of
+    // a fixed-step run, the joint stretch of the monolithic solver's rigid joints).
+    let (step, rtol) = match r.settings.path {
+        RunPath::Monolithic => (format!("{:e}", r.settings.step), String::new()),
+        RunPath::FmuCvode { rtol } => (String::new(), format!("{rtol:e}")),
+    };
     let mut s = format!(
-        "monolithic,{},{},{},{},{:e},{},{:.6},{:.6}",
+        "{},{},{},{},{},{step},{rtol},{},{:.6},{:.6}",
+        r.settings.path.name(),
         b.structural_modes,
         b.thermal_modes,
         b.thermal_constraint_modes as u8,
         b.thermally_induced_modes as u8,
-        r.settings.step,
         r.n_states,
         r.cpu_seconds,
         r.reduction_seconds
     );
     for v in e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]) {
         let _ = write!(s, ",{v:.6e}");
+    }
+    s.push(',');
+    if let Some(d) = r.joint_stretch {
+        let _ = write!(s, "{d:.6e}");
     }
     s
 }
@@ -90,14 +102,27 @@ fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
     }
     let pts = study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, e.temperature_field_vs_fe)).collect();
     series.push(("temperature field vs FE".into(), pts));
-    let worst = study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, worst_error(e))).collect();
-    series.push(("worst of the quantities (Pareto)".into(), worst));
+    let worst = |path: &str| -> Vec<(f64, f64)> {
+        study
+            .runs
+            .iter()
+            .zip(&study.errors)
+            .skip(1)
+            .filter(|(r, _)| r.settings.path.name() == path)
+            .map(|(r, e)| (r.cpu_seconds, worst_error(e)))
+            .collect()
+    };
+    series.push(("worst of the quantities, monolithic (Pareto)".into(), worst("monolithic")));
+    let fmu = worst("fmu-cvode");
+    if !fmu.is_empty() {
+        series.push(("worst of the quantities, FMU under CVode".into(), fmu));
+    }
     // The Pareto front is marked over all plotted points; plot the worst-error series last
     // alone for the front: the helper marks the front over every point given.
     let refs: Vec<(&str, &[(f64, f64)])> = series.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
     loglog_plot(
         path,
-        &format!("{}: error against CPU time (monolithic)", study.scene),
+        &format!("{}: error against CPU time (monolithic; FMU under CVode)", study.scene),
         "CPU time of the run, s",
         "max-norm error / range",
         &refs,
@@ -117,13 +142,16 @@ fn fmt_e(v: f64) -> String {
 
 fn settings_label(r: &RunResult) -> String {
     let b = &r.settings.basis;
+    let integration = match r.settings.path {
+        RunPath::Monolithic => format!("{:.1e}", r.settings.step),
+        RunPath::FmuCvode { rtol } => format!("FMU+CVode rtol {rtol:.0e}"),
+    };
     format!(
-        "{} / {} / {} / {} / {:.1e}",
+        "{} / {} / {} / {} / {integration}",
         b.structural_modes,
         b.thermal_modes,
         if b.thermal_constraint_modes { "on" } else { "off" },
         if b.thermally_induced_modes { "on" } else { "off" },
-        r.settings.step
     )
 }
 
@@ -138,8 +166,22 @@ pub fn markdown(study: &Study, command: &str) -> String {
         "Reference run: the first row (richest basis, finest step). Errors are max-norm over the run, relative to the quantity's range in the reference; \"vs FE\" columns compare with the full-order FE model (Crank–Nicolson, {:.1} s CPU). CPU time is the thread CPU time of the online run; the reduction is offline and listed apart.",
         study.full_order_seconds
     );
-    if let Some(why) = &study.fmu_skipped {
-        let _ = writeln!(s, "\nFMU path (fmpy CVode): skipped — {why}.");
+    match &study.fmu_skipped {
+        Some(why) => {
+            let _ = writeln!(s, "\nFMU path (fmpy CVode): skipped — {why}.");
+        }
+        None => {
+            let stretch = study.runs.iter().filter_map(|r| r.joint_stretch).fold(f64::NAN, f64::max);
+            let _ = writeln!(
+                s,
+                "\nFMU path (rows \"FMU+CVode\"): the scene's own basis packaged as an FMU, in the external crank-slider loop (examples/study_fmu_cvode.py: fmpy FMU2Model, CVode BDF, absolute tolerance rtol × the FMU's state nominals) with spring-damper joints of stiffness {:.0e} N/m; CPU time is the Python process's during the integration. The joints stretch by up to {} m ((max|F_pin| + max|F_slider|)/k): the floor under its slider and deflection errors. No nodal field comes out of the FMU, so the \"vs FE\" columns are empty.",
+                match &study.options.fmu {
+                    super::FmuPath::Run(o) => o.joint_stiffness,
+                    super::FmuPath::Skip(_) => f64::NAN,
+                },
+                fmt_e(stretch)
+            );
+        }
     }
     let _ = writeln!(s, "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
@@ -160,6 +202,13 @@ pub fn markdown(study: &Study, command: &str) -> String {
             fmt_e(e.temperature_field_vs_fe),
             fmt_e(e.thermal_deformation_vs_fe)
         );
+    }
+    let failed: Vec<&RunResult> = study.runs.iter().filter(|r| r.failure.is_some()).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(s, "\nFailed runs (kept as findings):\n");
+        for r in failed {
+            let _ = writeln!(s, "- {}: {}", settings_label(r), r.failure.as_deref().unwrap_or(""));
+        }
     }
     let reference_cpu = study.runs.first().map(|r| r.cpu_seconds).unwrap_or(f64::NAN);
     let pts: Vec<(f64, f64)> =

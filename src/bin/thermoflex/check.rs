@@ -28,7 +28,6 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use thermoflex::fmi::host::{self, ModelExchange};
 use thermoflex::mechanism::monolithic::{self, QUANTITIES};
-use thermoflex::mechanism::ROD;
 use thermoflex::reduction::{PatchKind, ReducedBody};
 use thermoflex::scene::{MechanismSpec, PatchLoad, Scene, Signal};
 
@@ -296,38 +295,10 @@ fn jacobian(lp: &mut Loop, t: f64, y: &[f64], scale: &[f64]) -> Result<DMatrix<f
 
 /// Run the external loop on the FMU unpacked at `unzipped`, from the monolithic model's
 /// initial configuration, over `end` seconds at step `h`.
-fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monolithic::SceneModel, rig: &Rig, end: f64, h: f64) -> Result<LoopRun, String> {
-    let solver0 = monolithic::solver(scene, model).map_err(|e| e.to_string())?;
-    let c0 = solver0.config(ROD);
+fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, ls: &monolithic::LoopStart, model: &monolithic::SceneModel, rig: &Rig, end: f64, h: f64) -> Result<LoopRun, String> {
     let mut fmu = ModelExchange::instantiate(unzipped, "check").map_err(|e| e.to_string())?;
     let vrs = vrs(&fmu, scene, rb)?;
-    let q = c0.rot.quaternion();
-    let mut start: Vec<(String, f64)> = Vec::new();
-    for i in 0..3 {
-        start.push((format!("R0[{}]", i + 1), c0.r[i]));
-        start.push((format!("R_dot0[{}]", i + 1), c0.r_dot[i]));
-        start.push((format!("omega0[{}]", i + 1), c0.omega[i]));
-    }
-    for (i, v) in [q.w, q.i, q.j, q.k].iter().enumerate() {
-        start.push((format!("theta0[{}]", i + 1), *v));
-    }
-    for (i, (p, pd)) in c0.p_f.iter().zip(c0.p_f_dot).enumerate() {
-        start.push((format!("p_f0[{}]", i + 1), *p));
-        start.push((format!("p_f_dot0[{}]", i + 1), *pd));
-    }
-    // Thermal start state: the monolithic model's consistent z(0).
-    let z0 = solver0.first_order_states_of(ROD);
-    for (i, z) in z0.iter().enumerate() {
-        start.push((format!("z0[{}]", i + 1), *z));
-    }
-    let g = match (rb.effects.gravity, scene.loads.gravity) {
-        (true, Some(g)) => g,
-        _ => [0.0; 3],
-    };
-    for i in 0..3 {
-        start.push((format!("g[{}]", i + 1), g[i]));
-    }
-    for (name, v) in &start {
+    for (name, v) in &ls.start_values {
         let vr = fmu.vr(name).map_err(|e| e.to_string())?;
         fmu.set_reals(&[vr], &[*v]).map_err(|e| e.to_string())?;
     }
@@ -340,9 +311,8 @@ fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monol
     let n_x = fmu.n_states();
     let mut y = fmu.states().map_err(|e| e.to_string())?;
     let mut scale = fmu.nominals().map_err(|e| e.to_string())?;
-    let slider0 = solver0.config(thermoflex::mechanism::SLIDER);
-    y.push(slider0.r.x);
-    y.push(slider0.r_dot.x);
+    y.push(ls.slider[0]);
+    y.push(ls.slider[1]);
     scale.push(0.1);
     scale.push(1.0);
     let mut lp = Loop {
@@ -360,7 +330,7 @@ fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monol
     let mut kin = vec![0.0; lp.vrs.kinematics[1].len()];
     lp.fmu.get_reals(&lp.vrs.kinematics[1], &mut kin).map_err(|e| e.to_string())?;
     let a_marker = Matrix3::from_row_slice(&kin[9..18]);
-    lp.axis_rod_marker = a_marker.transpose() * (c0.rot * Vector3::y());
+    lp.axis_rod_marker = a_marker.transpose() * Vector3::from(ls.rod_axis);
 
     let t0 = Instant::now();
     let steps = (end / h).round().max(1.0) as usize;
@@ -409,12 +379,6 @@ fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monol
     Ok(LoopRun { rows, max_force_pin: lp.max_force[0], max_force_slider: lp.max_force[1], seconds })
 }
 
-/// The slider position at t = 0 of the monolithic model.
-fn solver_slider_x(scene: &Scene, model: &monolithic::SceneModel) -> Result<f64, String> {
-    let s = monolithic::solver(scene, model).map_err(|e| e.to_string())?;
-    Ok(s.config(thermoflex::mechanism::SLIDER).r.x)
-}
-
 /// The scene's FMU: the one given, or `out/<scene>.fmu` packaged from the reduced body `rb`
 /// with the `libthermoflex.so` next to this executable.
 fn scene_fmu(args: &Args, out: &Path, scene: &Scene, rb: &ReducedBody) -> Result<PathBuf, String> {
@@ -446,7 +410,7 @@ pub fn run(args: Args) -> Result<bool, String> {
     let Some(spec) = scene.mechanism.as_ref() else {
         return Err(format!("scene `{}` has no mechanism: `check` needs the slider-crank", scene.name));
     };
-    let MechanismSpec::SliderCrank { crank_length, crank_speed, offset, slider_mass, .. } = *spec;
+    let MechanismSpec::SliderCrank { crank_length, crank_speed, offset, .. } = *spec;
 
     let (rb, _) = common::reduce_with_bar(&scene, &base)?;
     let fmu_path = scene_fmu(&args, &out, &scene, &rb)?;
@@ -470,15 +434,14 @@ pub fn run(args: Args) -> Result<bool, String> {
     // External loop. Joint damping: critical for the slider mass on the translational
     // springs (time constant τ = c/k); the rotational spring k_rot = 1e-4 k L² (some 500×
     // the torsional stiffness GJ/L of the default rod) gets the same τ.
-    let rod_mass = thermoflex::body::Body::mass(&model.rod);
-    let m_s = slider_mass.unwrap_or(0.5 * rod_mass);
-    let slider0 = solver_slider_x(&scene, &model)?;
-    let l = Vector3::new(slider0, -offset, -crank_length).norm();
+    let ls = monolithic::loop_start(&scene, &rb, &model).map_err(|e| e.to_string())?;
+    let m_s = ls.slider_mass;
+    let l = Vector3::new(ls.slider[0], -offset, -crank_length).norm();
     let k = args.joint_stiffness;
     let c = 2.0 * (k * m_s).sqrt();
     let k_rot = 1e-4 * k * l * l;
     let rig = Rig { r: crank_length, omega: crank_speed, e: offset, slider_mass: m_s, k, c, k_rot, c_rot: k_rot * c / k };
-    let ext = external_loop(&unzipped, &scene, &rb, &model, &rig, end, h)?;
+    let ext = external_loop(&unzipped, &scene, &rb, &ls, &model, &rig, end, h)?;
 
     // Compare.
     let delta = (ext.max_force_pin + ext.max_force_slider) / k;

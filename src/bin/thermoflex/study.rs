@@ -23,7 +23,18 @@ pub struct Args {
     /// Skip the effects' price list.
     #[arg(long)]
     no_effects: bool,
+    /// Python with fmpy for the FMU path (default: $THERMOFLEX_PYTHON, else the test venv
+    /// target/pyvenv/bin/python); without one the FMU rows are reported as skipped.
+    #[arg(long)]
+    python: Option<PathBuf>,
+    /// Leave out the FMU path (the rod FMU under fmpy's CVode).
+    #[arg(long)]
+    no_fmu: bool,
 }
+
+/// Stiffness of the FMU loop's spring-damper joints, N/m: `thermoflex check`'s default, at
+/// which the loop agrees with the monolithic run (stiffer joints make its Newton fail).
+const JOINT_STIFFNESS: f64 = 1e8;
 
 pub fn run(args: Args) -> Result<(), String> {
     let (mut scene, base) = common::read_scene(args.scene.as_deref())?;
@@ -34,8 +45,20 @@ pub fn run(args: Args) -> Result<(), String> {
         scene.solver.end_time = t;
     }
     let out = common::out_dir(args.out.as_deref(), &scene)?;
-    let options = study::sweep(&scene, args.quick);
-    let n_runs = 1 + options.steps.len() + (options.bases.len() - 1) * options.basis_steps.len();
+    let mut options = study::sweep(&scene, args.quick);
+    options.fmu = if args.no_fmu {
+        study::FmuPath::Skip("left out (--no-fmu)".into())
+    } else {
+        study::fmu::configure(
+            args.scene.as_deref(),
+            args.python.as_deref(),
+            &out.join("fmu_path"),
+            options.fmu_tolerances.clone(),
+            JOINT_STIFFNESS,
+        )
+    };
+    let n_fmu = if matches!(options.fmu, study::FmuPath::Run(_)) { options.fmu_tolerances.len() } else { 0 };
+    let n_runs = 1 + options.steps.len() + (options.bases.len() - 1) * options.basis_steps.len() + n_fmu;
     let bar = common::progress_bar(n_runs as u64, "study");
     let wall = std::time::Instant::now();
     let result = study::run(&scene, &base, &options, &|done, _total, what| {
@@ -47,6 +70,9 @@ pub fn run(args: Args) -> Result<(), String> {
     let command = command_line(&args);
     report::write(&result, &out, &command).map_err(|e| e.to_string())?;
     println!("study of `{}`: {} runs in {:.1} s wall", scene.name, result.runs.len(), wall.elapsed().as_secs_f64());
+    if let Some(why) = &result.fmu_skipped {
+        println!("FMU path skipped: {why}");
+    }
     if !args.no_effects {
         // The price list runs each variant for a fraction of the scene's end time: the costs
         // are per simulated second and the answer shifts grow with time, so this is a lower
@@ -82,6 +108,9 @@ fn command_line(args: &Args) -> String {
     }
     if let Some(t) = args.end_time {
         c.push_str(&format!(" --end-time {t}"));
+    }
+    if args.no_fmu {
+        c.push_str(" --no-fmu");
     }
     c
 }
