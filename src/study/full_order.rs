@@ -17,6 +17,9 @@ use std::path::Path;
 pub struct FullOrder {
     /// Nodal temperature rises ϑ (N) at each sample time k·Δ, k = 0..=n.
     pub temperatures: Vec<DVector<f64>>,
+    /// Peak and heat-capacity-weighted mean temperature, K, at each sample time (the
+    /// summaries the runs sample, so their errors compare directly).
+    pub summaries: Vec<[f64; 2]>,
     /// Clamped stiffness factor over the free structural dofs and the free dof list.
     k_free: Cholesky,
     free_dofs: Vec<usize>,
@@ -133,6 +136,18 @@ impl FullOrder {
             temperatures.push(DVector::from_column_slice(theta.as_slice()));
         }
         let _ = fixed;
+        // Heat-capacity weights: the row sums of C (1ᵀ C ϑ / 1ᵀ C 1 is the weighted mean).
+        let ones = DMatrix::from_element(n, 1, 1.0);
+        let weights = linalg::sparse_times(&model.capacity, &ones);
+        let total: f64 = weights.iter().sum();
+        let summaries = temperatures
+            .iter()
+            .map(|th| {
+                let peak = th.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let mean = th.iter().zip(weights.iter()).map(|(a, w)| a * w).sum::<f64>() / total;
+                [t_ref + peak, t_ref + mean]
+            })
+            .collect();
 
         // Static thermal deformation: the interface nodes clamped.
         let mut is_clamped = vec![false; n];
@@ -142,7 +157,7 @@ impl FullOrder {
         let free_dofs: Vec<usize> = (0..3 * n).filter(|&d| !is_clamped[d / 3]).collect();
         let k_free = Cholesky::new(&linalg::submatrix(&model.stiffness, &free_dofs, &free_dofs))
             .map_err(|e| fe_err(format!("K with the interfaces clamped cannot be factored: {e}")))?;
-        Ok(FullOrder { temperatures, k_free, free_dofs, thermal_stress: model.thermal_stress, n_nodes: n })
+        Ok(FullOrder { temperatures, summaries, k_free, free_dofs, thermal_stress: model.thermal_stress, n_nodes: n })
     }
 
     /// Full static thermal deformation u (3N) of the nodal temperature rise ϑ, interfaces

@@ -136,6 +136,10 @@ pub struct RunErrors {
     /// Max nodal |u − u_FE| of the static thermal deformation at the end of the run,
     /// relative to max nodal |u_FE| (NaN: no heat).
     pub thermal_deformation_vs_fe: f64,
+    /// Max-norm error over the run of T_max and of T_mean against the full-order FE
+    /// transient, relative to the FE quantity's range (NaN: no heat). Unlike the field error
+    /// these need only the sampled quantities, so the FMU rows have them too.
+    pub t_summary_vs_fe: [f64; 2],
 }
 
 /// What a study is asked to do.
@@ -353,7 +357,12 @@ pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) 
     // A run that failed (or has other sample times) is not comparable.
     if run.failure.is_some() || run.samples.len() != reference.samples.len() {
         let inf = [f64::INFINITY; 5];
-        return RunErrors { quantities: inf, temperature_field_vs_fe: f64::INFINITY, thermal_deformation_vs_fe: f64::INFINITY };
+        return RunErrors {
+            quantities: inf,
+            temperature_field_vs_fe: f64::INFINITY,
+            thermal_deformation_vs_fe: f64::INFINITY,
+            t_summary_vs_fe: [f64::INFINITY; 2],
+        };
     }
     let mut quantities = [0.0; 5];
     for i in 0..5 {
@@ -367,7 +376,15 @@ pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) 
         };
     }
     let (mut t_err, mut u_err) = (f64::NAN, f64::NAN);
+    let mut t_summary_vs_fe = [f64::NAN; 2];
     if let Some(fo) = full {
+        if fo.summaries.len() == run.samples.len() {
+            for (j, col) in [6usize, 7].into_iter().enumerate() {
+                let (lo, hi) = fo.summaries.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
+                let e = run.samples.iter().zip(&fo.summaries).map(|(a, b)| (a[col] - b[j]).abs()).fold(0.0, f64::max);
+                t_summary_vs_fe[j] = if hi > lo { e / (hi - lo) } else { e };
+            }
+        }
         if !run.temperatures.is_empty() && run.temperatures.len() == fo.temperatures.len() {
             let scale = fo.temperatures.iter().map(|t| t.amax()).fold(0.0, f64::max);
             let e = run.temperatures.iter().zip(&fo.temperatures).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
@@ -378,7 +395,7 @@ pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) 
             }
         }
     }
-    RunErrors { quantities, temperature_field_vs_fe: t_err, thermal_deformation_vs_fe: u_err }
+    RunErrors { quantities, temperature_field_vs_fe: t_err, thermal_deformation_vs_fe: u_err, t_summary_vs_fe }
 }
 
 /// max over nodes of the Euclidean norm of a 3N nodal vector.

@@ -27,6 +27,8 @@ pub fn csv_columns() -> Vec<String> {
     c.extend(ERROR_QUANTITIES.iter().map(|q| format!("err_{q}")));
     c.push("err_temperature_field_vs_fe".into());
     c.push("err_thermal_deformation_vs_fe".into());
+    c.push("err_T_max_vs_fe".into());
+    c.push("err_T_mean_vs_fe".into());
     c.push("joint_stretch".into());
     c
 }
@@ -50,7 +52,7 @@ fn csv_row(r: &RunResult, e: &RunErrors) -> String {
         r.cpu_seconds,
         r.reduction_seconds
     );
-    for v in e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]) {
+    for v in e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]).chain(&e.t_summary_vs_fe) {
         let _ = write!(s, ",{v:.6e}");
     }
     s.push(',');
@@ -183,13 +185,13 @@ pub fn markdown(study: &Study, command: &str) -> String {
             );
         }
     }
-    let _ = writeln!(s, "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE | T_max vs FE | T_mean vs FE |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (r, e) in study.runs.iter().zip(&study.errors) {
         let q = &e.quantities;
         let _ = writeln!(
             s,
-            "| {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             settings_label(r),
             r.n_states,
             r.cpu_seconds,
@@ -200,7 +202,9 @@ pub fn markdown(study: &Study, command: &str) -> String {
             fmt_e(q[3]),
             fmt_e(q[4]),
             fmt_e(e.temperature_field_vs_fe),
-            fmt_e(e.thermal_deformation_vs_fe)
+            fmt_e(e.thermal_deformation_vs_fe),
+            fmt_e(e.t_summary_vs_fe[0]),
+            fmt_e(e.t_summary_vs_fe[1])
         );
     }
     let failed: Vec<&RunResult> = study.runs.iter().filter(|r| r.failure.is_some()).collect();
