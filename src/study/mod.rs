@@ -182,9 +182,11 @@ pub fn needs_constraint_modes(scene: &Scene) -> bool {
     scene.body.patches.iter().any(|p| matches!(p.load, PatchLoad::Temperature { .. }))
 }
 
-/// The sweep: full (structural 0..32, thermal 0..16, tcm and tim off, four steps) or quick
-/// (a handful of runs on a small scene for the test suite). The step and sample interval
-/// follow the scene's step h₀: the steps are 4h₀, 2h₀, h₀ (and h₀/2 in the full study).
+/// The sweep: full (structural 0..32, thermal 0..16, tcm and tim off, five steps on the
+/// reference basis, four on the others; FMU rtol 1e-3..1e-6) or quick (a handful of runs on
+/// a small scene for the test suite; rtol 1e-3 and 1e-5). The steps and the sample interval
+/// follow the scene's step h₀: 4h₀, 2h₀, h₀ (quick) or 8h₀ … h₀/2 (full). The FMU path is
+/// off ([`FmuPath::Skip`]) until the caller sets [`StudyOptions::fmu`].
 pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
     let h0 = scene.solver.step;
     let tcm_off_allowed = !needs_constraint_modes(scene);
@@ -224,7 +226,7 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
     // Every basis also runs at the reference step, so that its errors there are the
     // basis's alone (at a coarser step the step's error hides the basis's).
     let finest = steps.iter().copied().fold(f64::INFINITY, f64::min);
-    let basis_steps = if quick { vec![coarse, h0] } else { vec![8.0 * h0, 2.0 * h0, finest] };
+    let basis_steps = if quick { vec![coarse, h0] } else { vec![8.0 * h0, 2.0 * h0, h0, finest] };
     StudyOptions {
         bases,
         steps,
