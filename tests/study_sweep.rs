@@ -117,3 +117,21 @@ fn quick_study_writes_its_outputs() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn fmu_path_without_python_is_reported_as_skipped() {
+    // A Python that does not exist: the FMU path is skipped, and the reason names it.
+    let bad = Path::new("/nonexistent/python3");
+    let scene = Path::new("scenes/study_small.toml");
+    match study::fmu::configure(Some(scene), Some(bad), &std::env::temp_dir(), vec![1e-3], 1e8) {
+        study::FmuPath::Skip(why) => assert!(why.contains("/nonexistent/python3"), "{why}"),
+        study::FmuPath::Run(_) => panic!("a missing Python must skip the FMU path"),
+    }
+    // The quick study runs without it; its report says so instead of leaving the rows out
+    // silently.
+    let s = quick();
+    assert_eq!(s.fmu_skipped.as_deref(), Some("not requested"));
+    assert!(s.runs.iter().all(|r| r.settings.path == study::RunPath::Monolithic));
+    let md = study::report::markdown(s, "test");
+    assert!(md.contains("FMU path (fmpy CVode): skipped — not requested"), "{md}");
+}
