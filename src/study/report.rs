@@ -223,14 +223,11 @@ pub fn markdown(study: &Study, command: &str) -> String {
         let r = &study.runs[i + 1];
         let _ = writeln!(s, "- {} — worst error {}, {:.3} s CPU", settings_label(r), fmt_e(pts[i].1), r.cpu_seconds);
     }
-    let _ = writeln!(s, "\nWhat to pick (cheapest run whose error is within the budget; settings n_f modes / n_T modes / tcm / tim / h):\n");
-    let _ = writeln!(s, "| budget | on | pick | error | CPU s | speed-up vs reference |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "\nWhat to pick (cheapest run whose error against the reference run is within the budget; settings n_f modes / n_T modes / tcm / tim / h). The last column is the same run's T_max / T_mean error against the full-order FE transient: for the temperatures the reference run is itself a reduced model, and this column says how far both may be from the FE model.\n");
+    let _ = writeln!(s, "| budget | on | pick | error | CPU s | speed-up vs reference | T_max / T_mean vs FE |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for budget in [0.1, 0.01, 0.001] {
         for (qi, q) in ERROR_QUANTITIES.iter().enumerate() {
-            if qi != 0 && qi != 1 && qi != 2 && qi != 3 {
-                continue;
-            }
             let best = study
                 .runs
                 .iter()
@@ -242,16 +239,18 @@ pub fn markdown(study: &Study, command: &str) -> String {
                 Some((r, e)) => {
                     let _ = writeln!(
                         s,
-                        "| {} % | {q} | {} | {} | {:.3} | {:.1}× |",
+                        "| {} % | {q} | {} | {} | {:.3} | {:.1}× | {} / {} |",
                         budget * 100.0,
                         settings_label(r),
                         fmt_e(e.quantities[qi]),
                         r.cpu_seconds,
-                        reference_cpu / r.cpu_seconds
+                        reference_cpu / r.cpu_seconds,
+                        fmt_e(e.t_summary_vs_fe[0]),
+                        fmt_e(e.t_summary_vs_fe[1])
                     );
                 }
                 None => {
-                    let _ = writeln!(s, "| {} % | {q} | none but the reference | | | |", budget * 100.0);
+                    let _ = writeln!(s, "| {} % | {q} | none but the reference | | | | |", budget * 100.0);
                 }
             }
         }
