@@ -215,6 +215,15 @@ fn run_script(
         let row: [f64; 8] = v.try_into().map_err(|_| format!("{} line {}: expected 8 columns", csv.display(), i + 1))?;
         samples.push(row);
     }
+    // The rows must be the monolithic runs' sample times k·interval, or no error compares.
+    let expected = (end_time / interval).round() as usize + 1;
+    if samples.len() != expected || samples.iter().enumerate().any(|(k, r)| (r[0] - k as f64 * interval).abs() > 1e-9 * end_time) {
+        return Err(format!(
+            "{}: {} rows, expected {expected} at t = k·{interval} s",
+            csv.display(),
+            samples.len()
+        ));
+    }
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&summary).map_err(|e| format!("{}: {e}", summary.display()))?)
         .map_err(|e| format!("{}: {e}", summary.display()))?;
     let num = |k: &str| json[k].as_f64().ok_or_else(|| format!("{}: no number `{k}`", summary.display()));

@@ -9,7 +9,7 @@ run of the same basis (the scene's own, packaged as the FMU) at the reference st
 * slider position: within 2x the monolithic row's error plus 1e-4 (measured 7.0e-4 against
   6.9e-4);
 * mid-span deflection: below 5 % of its largest magnitude (measured 1.0e-2: the joints of
-  stiffness 1e8 N/m stretch by 2.2e-6 m against a deflection of ~2.6e-4 m — the loop's floor).
+  stiffness 1e8 N/m stretch by 2.2e-6 m against a largest deflection of 5.9e-4 m — the loop's floor).
 
 A broken path (script failing, wrong initial state, wrong sample times) gives failed or
 skipped rows or errors of order 1, and fails here. Cost: a few seconds plus the debug build.
