@@ -1,6 +1,6 @@
 //! The study's outputs: `study.csv` (one row per run), `study.md` (the table and the
-//! cheapest run within each error budget), and `study.png` / `study.svg` (error against CPU
-//! time, log-log, Pareto front marked).
+//! cheapest run within each error budget), and `study.png` / `study.svg` (worst error of
+//! each run against its CPU time, log-log, Pareto front marked).
 
 use super::{ERROR_QUANTITIES, RunErrors, RunPath, RunResult, Study, StudyError};
 use crate::output::plot::{loglog_plot, pareto_front};
@@ -87,23 +87,11 @@ pub fn worst_error(e: &RunErrors) -> f64 {
     e.quantities.iter().copied().fold(0.0, f64::max)
 }
 
+/// The plot: one point per run at (CPU time, worst of its five quantity errors), the
+/// monolithic runs and the FMU runs as two series, and the Pareto front over all of them.
+/// (Per-quantity errors are in the CSV and the table: plotted together, a front pooled over
+/// quantities would mark the cheapest slider error, not the cheapest run.)
 fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
-    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for (qi, q) in ERROR_QUANTITIES.iter().enumerate() {
-        if qi == 3 || qi == 4 {
-            continue; // temperatures: shown through the field error below
-        }
-        let pts = study
-            .runs
-            .iter()
-            .zip(&study.errors)
-            .skip(1)
-            .map(|(r, e)| (r.cpu_seconds, e.quantities[qi]))
-            .collect();
-        series.push((q.to_string(), pts));
-    }
-    let pts = study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, e.temperature_field_vs_fe)).collect();
-    series.push(("temperature field vs FE".into(), pts));
     let worst = |path: &str| -> Vec<(f64, f64)> {
         study
             .runs
@@ -114,19 +102,17 @@ fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
             .map(|(r, e)| (r.cpu_seconds, worst_error(e)))
             .collect()
     };
-    series.push(("worst of the quantities, monolithic (Pareto)".into(), worst("monolithic")));
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = vec![("monolithic runs".into(), worst("monolithic"))];
     let fmu = worst("fmu-cvode");
     if !fmu.is_empty() {
-        series.push(("worst of the quantities, FMU under CVode".into(), fmu));
+        series.push(("FMU under CVode".into(), fmu));
     }
-    // The Pareto front is marked over all plotted points; plot the worst-error series last
-    // alone for the front: the helper marks the front over every point given.
     let refs: Vec<(&str, &[(f64, f64)])> = series.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
     loglog_plot(
         path,
-        &format!("{}: error against CPU time (monolithic; FMU under CVode)", study.scene),
+        &format!("{}: worst error of the five quantities against CPU time", study.scene),
         "CPU time of the run, s",
-        "max-norm error / range",
+        "max-norm error / range (worst of slider, deflection, elongation, T_max, T_mean)",
         &refs,
         true,
     )
