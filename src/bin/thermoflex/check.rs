@@ -60,8 +60,10 @@ struct LoopRun {
     seconds: f64,
 }
 
-/// Crank-slider geometry and the host's joint constants.
+/// Crank-slider geometry, the host's joint constants, and where the loop starts.
 struct Rig {
+    /// The monolithic model's consistent initial state as FMU start values.
+    start: monolithic::LoopStart,
     r: f64,
     omega: f64,
     e: f64,
@@ -295,7 +297,8 @@ fn jacobian(lp: &mut Loop, t: f64, y: &[f64], scale: &[f64]) -> Result<DMatrix<f
 
 /// Run the external loop on the FMU unpacked at `unzipped`, from the monolithic model's
 /// initial configuration, over `end` seconds at step `h`.
-fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, ls: &monolithic::LoopStart, model: &monolithic::SceneModel, rig: &Rig, end: f64, h: f64) -> Result<LoopRun, String> {
+fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monolithic::SceneModel, rig: &Rig, end: f64, h: f64) -> Result<LoopRun, String> {
+    let ls = &rig.start;
     let mut fmu = ModelExchange::instantiate(unzipped, "check").map_err(|e| e.to_string())?;
     let vrs = vrs(&fmu, scene, rb)?;
     for (name, v) in &ls.start_values {
@@ -440,8 +443,8 @@ pub fn run(args: Args) -> Result<bool, String> {
     let k = args.joint_stiffness;
     let c = 2.0 * (k * m_s).sqrt();
     let k_rot = 1e-4 * k * l * l;
-    let rig = Rig { r: crank_length, omega: crank_speed, e: offset, slider_mass: m_s, k, c, k_rot, c_rot: k_rot * c / k };
-    let ext = external_loop(&unzipped, &scene, &rb, &ls, &model, &rig, end, h)?;
+    let rig = Rig { start: ls, r: crank_length, omega: crank_speed, e: offset, slider_mass: m_s, k, c, k_rot, c_rot: k_rot * c / k };
+    let ext = external_loop(&unzipped, &scene, &rb, &model, &rig, end, h)?;
 
     // Compare.
     let delta = (ext.max_force_pin + ext.max_force_slider) / k;
