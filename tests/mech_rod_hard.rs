@@ -99,7 +99,7 @@ fn elastic_rod_energy_balance_driver_work() {
 }
 
 #[test]
-#[ignore = "open (docs/status.md): Newton diverges at step 26 (t = 1.7e-3 s, h = 6.6e-5 s, rho_inf 0.5): with an exact (FD-checked) iteration matrix the corrections grow in the rod's spin about its chord, whose inertia is 3e-7 kg m2"]
+#[ignore = "open (docs/status.md): Newton diverges at step 367 (t = 0.024 s, h = 6.6e-5 s, rho_inf 0.5) with the structural tangent and with the finite-difference fallback: the corrections grow in the rod's spin about its chord, whose inertia is 3e-7 kg m2"]
 fn crank_speed_near_first_bending_resonance_stays_stable() {
     let mut scene = load_scene("slider_crank_elastic");
     set_axial_divisions(&mut scene, 15);
@@ -282,8 +282,9 @@ fn thirty_revolutions_bounded_energy_and_drift() {
 }
 
 #[test]
-#[ignore = "long: 1,000 revolutions = 200,000 steps, ~8 min in the dev profile on this machine"]
 fn thousand_revolutions_bounded_energy_and_drift() {
+    // 200,000 steps: about 19 s in the dev profile with the structural tangent (it took
+    // about 8 min with the finite-difference iteration matrix).
     long_run(1000);
 }
 

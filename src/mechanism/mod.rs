@@ -409,10 +409,18 @@ impl Mechanism {
         for (b, e) in self.bodies.iter().enumerate() {
             let o = e.vel_offset;
             let n = e.body.n_vel();
-            mass.view_mut((o, o), (n, n)).copy_from(&e.body.mass_matrix(&cfg[b]));
-            forces.rows_mut(o, n).copy_from(&e.body.forces(&cfg[b], &self.gravity));
+            e.body.evaluate(&cfg[b], &self.gravity, &mut mass.view_mut((o, o), (n, n)), &mut forces.rows_mut(o, n));
         }
         Dynamics { mass, forces }
+    }
+
+    /// Add each body's structural tangent (`k` K_ff + `d` D_ff, see
+    /// [`Body::add_structural_tangent`]) to its diagonal block of the n_vel × n_vel `out`.
+    pub fn add_structural_tangent(&self, k: f64, d: f64, out: &mut DMatrix<f64>) {
+        for e in &self.bodies {
+            let n = e.body.n_vel();
+            e.body.add_structural_tangent(k, d, &mut out.view_mut((e.vel_offset, e.vel_offset), (n, n)));
+        }
     }
 
     fn kin(&self, a: &Attach, cfg: &[Config]) -> Kin {
