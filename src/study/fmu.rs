@@ -136,7 +136,8 @@ pub(crate) fn prepare(scene: &Scene, base_dir: &Path, o: &FmuOptions) -> Result<
     let (rb, reduction_seconds) = reduce_basis(scene, base_dir, &basis).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&o.work_dir).map_err(|e| format!("{}: {e}", o.work_dir.display()))?;
     let fmu = o.work_dir.join(format!("{}.fmu", scene.name));
-    crate::fmi::package_body(&rb, &o.library, &scene.name, &fmu).map_err(|e| format!("packaging the FMU: {e}"))?;
+    // FMI 2.0: the script drives it through fmpy's FMU2Model.
+    crate::fmi::package_body(&rb, &o.library, &scene.name, &fmu, crate::fmi::FmiVersion::V2).map_err(|e| format!("packaging the FMU: {e}"))?;
     let model = monolithic::build(scene, &rb).map_err(|e| e.to_string())?;
     let ls = monolithic::loop_start(scene, &rb, &model).map_err(|e| e.to_string())?;
     let start = o.work_dir.join("start.json");
