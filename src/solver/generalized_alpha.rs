@@ -145,9 +145,10 @@ pub struct NewtonStats {
     pub fallbacks: usize,
 }
 
-/// A converged Newton iterate of one step (before it is committed).
-struct Iterate {
-    dq: DVector<f64>,
+/// The scheme's variables at one time point besides the configuration: velocities v,
+/// accelerations v̇, the acceleration-like a, multipliers λ, and the first-order states z
+/// with their rates ż and their a-analogue w.
+struct StepVars {
     v: DVector<f64>,
     vdot: DVector<f64>,
     a: DVector<f64>,
@@ -155,6 +156,12 @@ struct Iterate {
     z: DVector<f64>,
     zdot: DVector<f64>,
     w: DVector<f64>,
+}
+
+/// A converged Newton iterate of one step (before it is committed).
+struct Iterate {
+    dq: DVector<f64>,
+    next: StepVars,
     iterations: usize,
     updates: usize,
     norm: f64,
@@ -176,13 +183,7 @@ pub struct GeneralizedAlpha<'m> {
     lu_tangent: Tangent,
     t: f64,
     poses: Vec<Pose>,
-    v: DVector<f64>,
-    vdot: DVector<f64>,
-    a: DVector<f64>,
-    lambda: DVector<f64>,
-    z: DVector<f64>,
-    zdot: DVector<f64>,
-    w: DVector<f64>,
+    now: StepVars,
     p_t: Vec<Vec<f64>>,
     lu: Option<LU<f64, Dyn, Dyn>>,
     thermal_lu: Option<LU<f64, Dyn, Dyn>>,
@@ -243,13 +244,7 @@ impl<'m> GeneralizedAlpha<'m> {
             lu_tangent: tangent,
             t: 0.0,
             poses,
-            a: a0,
-            v,
-            vdot,
-            lambda,
-            w: w0,
-            z,
-            zdot,
+            now: StepVars { v, vdot, a: a0, lambda, z, zdot, w: w0 },
             p_t,
             lu: None,
             thermal_lu: None,
@@ -368,15 +363,10 @@ impl<'m> GeneralizedAlpha<'m> {
         self.refresh_next =
             it.iterations > self.opts.refresh_iterations || it.max_theta > self.opts.refresh_contraction;
         self.poses = mech.retract(&self.poses, &it.dq);
-        self.v = it.v;
-        self.previous = Some((std::mem::replace(&mut self.vdot, it.vdot), self.lambda.clone()));
-        self.a = it.a;
-        self.lambda = it.lambda;
-        self.z = it.z;
-        self.zdot = it.zdot;
-        self.w = it.w;
+        let old = std::mem::replace(&mut self.now, it.next);
+        self.previous = Some((old.vdot, old.lambda));
         self.t += self.h;
-        self.p_t = mech.thermal_outputs(self.t, &self.z);
+        self.p_t = mech.thermal_outputs(self.t, &self.now.z);
         self.stats.steps += 1;
         self.stats.max_iterations_in_step = self.stats.max_iterations_in_step.max(it.iterations);
         Ok(StepStats { iterations: it.iterations, jacobian_updates: it.updates, correction: it.norm, fell_back })
@@ -394,15 +384,15 @@ impl<'m> GeneralizedAlpha<'m> {
         // Predictor: v̇ and λ extrapolated linearly from the last two steps (constant on
         // the first step), ż₁ = ż₀.
         let (mut vdot1, mut lam) = match &self.previous {
-            Some((vd, l)) => (&self.vdot * 2.0 - vd, &self.lambda * 2.0 - l),
-            None => (self.vdot.clone(), self.lambda.clone()),
+            Some((vd, l)) => (&self.now.vdot * 2.0 - vd, &self.now.lambda * 2.0 - l),
+            None => (self.now.vdot.clone(), self.now.lambda.clone()),
         };
-        let mut a1 = (&self.vdot * af - &self.a * am + &vdot1 * (1.0 - af)) / (1.0 - am);
-        let mut v1 = &self.v + &self.a * (h * (1.0 - g)) + &a1 * (h * g);
-        let mut dq = &self.v * h + &self.a * (h * h * (0.5 - b)) + &a1 * (h * h * b);
-        let mut zdot1 = self.zdot.clone();
-        let mut w1 = (&self.zdot * af - &self.w * am + &zdot1 * (1.0 - af)) / (1.0 - am);
-        let mut z1 = &self.z + &self.w * (h * (1.0 - g)) + &w1 * (h * g);
+        let mut a1 = (&self.now.vdot * af - &self.now.a * am + &vdot1 * (1.0 - af)) / (1.0 - am);
+        let mut v1 = &self.now.v + &self.now.a * (h * (1.0 - g)) + &a1 * (h * g);
+        let mut dq = &self.now.v * h + &self.now.a * (h * h * (0.5 - b)) + &a1 * (h * h * b);
+        let mut zdot1 = self.now.zdot.clone();
+        let mut w1 = (&self.now.zdot * af - &self.now.w * am + &zdot1 * (1.0 - af)) / (1.0 - am);
+        let mut z1 = &self.now.z + &self.now.w * (h * (1.0 - g)) + &w1 * (h * g);
         let mut rate = DVector::zeros(z1.len());
 
         let mut refresh = self.lu.is_none() || self.refresh_next || !self.opts.reuse_jacobian || self.lu_tangent != tangent;
@@ -494,7 +484,8 @@ impl<'m> GeneralizedAlpha<'m> {
                 hint: HINT_STEP,
             });
         }
-        Ok(Iterate { dq, v: v1, vdot: vdot1, a: a1, lambda: lam, z: z1, zdot: zdot1, w: w1, iterations, updates, norm, max_theta })
+        let next = StepVars { v: v1, vdot: vdot1, a: a1, lambda: lam, z: z1, zdot: zdot1, w: w1 };
+        Ok(Iterate { dq, next, iterations, updates, norm, max_theta })
     }
 
 
@@ -528,27 +519,27 @@ impl<'m> GeneralizedAlpha<'m> {
     }
     /// Configuration and velocity of body `b`.
     pub fn config(&self, b: usize) -> Config<'_> {
-        self.mech.configs(&self.poses, &self.v, &self.p_t)[b]
+        self.mech.configs(&self.poses, &self.now.v, &self.p_t)[b]
     }
     /// Global velocity vector v.
     pub fn velocities(&self) -> &DVector<f64> {
-        &self.v
+        &self.now.v
     }
     /// Global acceleration vector v̇.
     pub fn accelerations(&self) -> &DVector<f64> {
-        &self.vdot
+        &self.now.vdot
     }
     /// Lagrange multipliers λ (constraint rows in the mechanism's order; M v̇ + Jᵀλ = h).
     pub fn multipliers(&self) -> &DVector<f64> {
-        &self.lambda
+        &self.now.lambda
     }
     /// All first-order states z.
     pub fn first_order_states(&self) -> &DVector<f64> {
-        &self.z
+        &self.now.z
     }
     /// First-order states of body `b`.
     pub fn first_order_states_of(&self, b: usize) -> &[f64] {
-        &self.z.as_slice()[self.mech.first_order_range(b)]
+        &self.now.z.as_slice()[self.mech.first_order_range(b)]
     }
     /// The bodies' p_T at the current time.
     pub fn thermal_outputs(&self) -> &[Vec<f64>] {
@@ -556,14 +547,14 @@ impl<'m> GeneralizedAlpha<'m> {
     }
     /// Constraint residuals: position level Φ and velocity level J v + Φ_t.
     pub fn constraint_residuals(&self) -> (DVector<f64>, DVector<f64>) {
-        let ev = self.mech.constraints(self.t, &self.poses, &self.v, &self.p_t);
-        let vel = &ev.jac * &self.v + &ev.phi_t;
+        let ev = self.mech.constraints(self.t, &self.poses, &self.now.v, &self.p_t);
+        let vel = &ev.jac * &self.now.v + &ev.phi_t;
         (ev.phi, vel)
     }
     /// Kinetic energy plus the potential of gravity, J (elastic strain energy is not part
     /// of the `Body` trait and not included).
     pub fn energy(&self) -> f64 {
-        self.mech.kinetic_energy(&self.poses, &self.v, &self.p_t) + self.mech.gravity_potential(&self.poses, &self.p_t)
+        self.mech.kinetic_energy(&self.poses, &self.now.v, &self.p_t) + self.mech.gravity_potential(&self.poses, &self.p_t)
     }
     /// Cumulative Newton statistics.
     pub fn stats(&self) -> NewtonStats {
