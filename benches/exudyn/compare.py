@@ -7,8 +7,9 @@ slider position and rod mid-span deflection.
 
 Run from the repository root with a Python that has exudyn, numpy and scipy:
 
-    CARGO_TARGET_DIR=/work/main/target /tmp/exu/bin/python benches/exudyn/compare.py \
-        --modes 14 --end 0.1 --runs 3
+    /tmp/exu/bin/python benches/exudyn/compare.py --modes 14 --end 0.1 --runs 3
+
+(the binaries are built in $CARGO_TARGET_DIR, default ./target)
 
 Options: --scene (default scenes/slider_crank_elastic.toml), --modes, --step (default the
 scene's), --end, --runs, --damping (modal damping ratio in both, default 0), --every,
