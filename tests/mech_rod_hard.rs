@@ -150,7 +150,6 @@ fn crank_speed_at_the_first_bending_resonance_stays_stable() {
 }
 
 #[test]
-#[ignore = "open (docs/status.md): Newton diverges in the first step (h = 1e-3 s, rho_inf 0.5): the start accelerates the light end-rotation coordinates at 1e8 rad/s2 and the corrections wander in the rod's spin"]
 fn fine_mesh_high_modes_large_step_stays_stable() {
     // The default 30-layer hex20 mesh with 24 structural modes (highest frequencies in the
     // tens of kHz) and h = 1e-3 s: ω_max h ≫ 1, which ρ∞ = 0.5 damps instead of resolving.
@@ -161,8 +160,11 @@ fn fine_mesh_high_modes_large_step_stays_stable() {
     eprintln!("24 modes: {:.0} … {f_max:.0} Hz, ω_max h = {:.0}", rb.frequencies_hz[0], 2.0 * PI * f_max * 1e-3);
     assert!(2.0 * PI * f_max * 1e-3 > 50.0, "the case must be stiff");
     let model = build(&scene, &rb);
+    // The first step from the perturbed starting value a₀ = v̇(Δα h) diverges here (the light
+    // interface coordinates accelerate at ~5e5 at t = 0); the solver redoes it from a₀ = v̇₀.
     let mut s = GeneralizedAlpha::new(&model.mechanism, 1e-3, 0.5, Default::default()).unwrap();
     let hist = run(&model, &mut s, 200);
+    eprintln!("plain start used: {}", s.stats().plain_start);
     let l = rod_length(&rb);
     let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
     // The slider still follows the closed form up to the rod's tiny elastic stretch.

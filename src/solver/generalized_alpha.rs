@@ -143,6 +143,9 @@ pub struct NewtonStats {
     pub max_iterations_in_step: usize,
     /// Steps retried with the finite-difference matrix.
     pub fallbacks: usize,
+    /// The first step was redone from the plain starting value a₀ = v̇₀ (see
+    /// [`GeneralizedAlpha::step`]).
+    pub plain_start: bool,
 }
 
 /// The scheme's variables at one time point besides the configuration: velocities v,
@@ -188,6 +191,8 @@ pub struct GeneralizedAlpha<'m> {
     lu: Option<LU<f64, Dyn, Dyn>>,
     thermal_lu: Option<LU<f64, Dyn, Dyn>>,
     refresh_next: bool,
+    /// The plain starting value a₀ = v̇₀, kept until the first step succeeds.
+    plain_start: Option<DVector<f64>>,
     /// v̇ and λ of the previous step, for the predictor.
     previous: Option<(DVector<f64>, DVector<f64>)>,
     stats: NewtonStats,
@@ -244,6 +249,7 @@ impl<'m> GeneralizedAlpha<'m> {
             lu_tangent: tangent,
             t: 0.0,
             poses,
+            plain_start: Some(vdot.clone()),
             now: StepVars { v, vdot, a: a0, lambda, z, zdot, w: w0 },
             p_t,
             lu: None,
@@ -346,7 +352,30 @@ impl<'m> GeneralizedAlpha<'m> {
     }
 
     /// Advance one step of size h.
+    ///
+    /// The first step starts from the perturbed starting value a₀ = v̇(Δα h) (second-order
+    /// accelerations and multipliers from the start). When a body has light, stiff
+    /// coordinates and h is large, that Taylor start can lie far from the discrete
+    /// solution (the rod's interface coordinates accelerate at 10⁵–10⁸ at t = 0) and Newton
+    /// diverges; the first step is then redone once from the plain a₀ = v̇₀
+    /// (`NewtonStats::plain_start`), the textbook start, whose accelerations carry an O(h)
+    /// transient instead.
     pub fn step(&mut self) -> Result<StepStats, SolverError> {
+        match self.single_step() {
+            Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. }) if self.plain_start.is_some() => {
+                if let Some(a0) = self.plain_start.take() {
+                    self.now.a = a0;
+                }
+                self.refresh_next = true;
+                self.stats.plain_start = true;
+                self.single_step()
+            }
+            other => other,
+        }
+    }
+
+    /// One step of size h (with the finite-difference fallback).
+    fn single_step(&mut self) -> Result<StepStats, SolverError> {
         let (it, fell_back) = match self.newton(self.tangent) {
             Ok(it) => (it, false),
             Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. })
@@ -363,6 +392,7 @@ impl<'m> GeneralizedAlpha<'m> {
         self.refresh_next =
             it.iterations > self.opts.refresh_iterations || it.max_theta > self.opts.refresh_contraction;
         self.poses = mech.retract(&self.poses, &it.dq);
+        self.plain_start = None;
         let old = std::mem::replace(&mut self.now, it.next);
         self.previous = Some((old.vdot, old.lambda));
         self.t += self.h;
