@@ -49,7 +49,7 @@ pub enum Initial {
 }
 
 /// Where a variable's value lives in the model state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Slot {
     /// Continuous state `x[i]`.
     State(usize),
@@ -235,6 +235,8 @@ pub struct Model {
     variables: Vec<Variable>,
     /// The FMI 3 array view of `variables`.
     arrays: Arrays,
+    /// The value reference of each slot.
+    value_references: std::collections::HashMap<Slot, u32>,
     nominals: Vec<f64>,
     initial: ModelState,
     state: ModelState,
@@ -280,7 +282,8 @@ impl Model {
         let mut initial = ModelState { time: 0.0, x: vec![0.0; layout.n_x()], parameters, inputs };
         initial.x = start_states(&layout, &initial.parameters);
         let arrays = Arrays::of(&variables);
-        Ok(Model { free, patches, t_ref, layout, variables, arrays, nominals, state: initial.clone(), initial })
+        let value_references = variables.iter().map(|v| (v.slot, v.value_reference)).collect();
+        Ok(Model { free, patches, t_ref, layout, variables, arrays, value_references, nominals, state: initial.clone(), initial })
     }
 
     pub fn layout(&self) -> &Layout {
@@ -303,7 +306,7 @@ impl Model {
     }
     /// The value reference of the variable in `slot`.
     pub fn value_reference(&self, slot: Slot) -> Option<u32> {
-        self.variables.iter().position(|v| v.slot == slot).map(|i| i as u32)
+        self.value_references.get(&slot).copied()
     }
     /// The variables grouped into FMI 3 arrays (vectors, matrices, modal coordinates).
     pub fn arrays(&self) -> &Arrays {

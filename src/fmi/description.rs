@@ -54,14 +54,8 @@ fn real(v: f64) -> String {
 /// `description` a one-line description of the body.
 pub fn model_description(model: &Model, guid: &str, name: &str, description: &str) -> String {
     let vars = model.variables();
-    let l = model.layout();
-    // 1-based ScalarVariable index of a state, input or parameter dependency.
-    let index_of = |slot: Slot| -> usize {
-        vars.iter().position(|v| v.slot == slot).map_or(0, |i| i + 1)
-    };
-    let state_index: Vec<usize> = (0..l.n_x()).map(|i| index_of(Slot::State(i))).collect();
-    let input_index: Vec<usize> = (0..l.n_inputs()).map(|i| index_of(Slot::Input(i))).collect();
-    let param_index: Vec<usize> = (0..l.n_parameters()).map(|i| index_of(Slot::Parameter(i))).collect();
+    // 1-based ScalarVariable index (value reference + 1) of the variable in a slot.
+    let index_of = |slot: Slot| -> usize { model.value_reference(slot).map_or(0, |vr| vr as usize + 1) };
 
     let mut x = String::new();
     let w = &mut x;
@@ -104,7 +98,7 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
             let _ = write!(attrs, r#" nominal="{}""#, real(n));
         }
         if let Slot::Derivative(s) = v.slot {
-            let _ = write!(attrs, r#" derivative="{}""#, state_index[s]);
+            let _ = write!(attrs, r#" derivative="{}""#, index_of(Slot::State(s)));
         }
         let _ = writeln!(w, "      <Real{attrs}/>");
         let _ = writeln!(w, "    </ScalarVariable>");
@@ -112,14 +106,8 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let _ = writeln!(w, "  </ModelVariables>");
 
     // Dependencies as 1-based indices, sorted and unique.
-    let index_of_slot = |slot: Slot| match slot {
-        Slot::State(s) => state_index[s],
-        Slot::Input(u) => input_index[u],
-        Slot::Parameter(p) => param_index[p],
-        _ => 0,
-    };
     let deps_attr = |deps: &[Slot]| -> String {
-        let mut idx: Vec<usize> = deps.iter().map(|&d| index_of_slot(d)).collect();
+        let mut idx: Vec<usize> = deps.iter().map(|&d| index_of(d)).collect();
         idx.sort_unstable();
         idx.dedup();
         let list: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
@@ -245,8 +233,9 @@ fn initial(v: &Variable) -> &'static str {
 pub fn model_description_3(model: &Model, token: &str, name: &str, description: &str) -> String {
     let vars = model.variables();
     let arrays = Arrays::of(vars);
+    // The FMI 3 value reference of the array holding the variable in a slot.
     let vr_of_slot = |slot: Slot| -> u32 {
-        let scalar = vars.iter().position(|v| v.slot == slot).unwrap_or(0) as u32;
+        let scalar = model.value_reference(slot).unwrap_or(0);
         arrays.containing(scalar).map_or(scalar, |a| a.value_reference)
     };
     let mut x = String::new();

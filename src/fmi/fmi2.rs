@@ -257,14 +257,9 @@ pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueRefer
     })
 }
 
-/// Integer, Boolean and String: the model has no such variables, so any value reference
-/// is unknown (and an empty request succeeds).
+/// Integer, Boolean and String: the model has no such variables.
 fn no_variables_of_type(type_name: &str, vr: *const fmi2ValueReference, nvr: size_t) -> Result<fmi2Status, String> {
-    let vrs = unsafe { slice(vr, nvr, "vr") }?;
-    match vrs.first() {
-        Some(v) => Err(format!("unknown {type_name} value reference {v} (the model has no {type_name} variables)")),
-        None => Ok(fmi2OK),
-    }
+    instance::no_variables_of_type(type_name, unsafe { slice(vr, nvr, "vr") }?)
 }
 
 #[unsafe(no_mangle)]

@@ -286,10 +286,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 /// The variable types the model does not have: a request for no value references
 /// succeeds, any value reference is unknown.
 fn no_variables_of_type(type_name: &str, vrs: *const fmi3ValueReference, n: size_t) -> Result<fmi3Status, String> {
-    match unsafe { slice(vrs, n, "valueReferences") }?.first() {
-        Some(v) => Err(format!("unknown {type_name} value reference {v} (the model has only Float64 variables)")),
-        None => Ok(fmi3OK),
-    }
+    instance::no_variables_of_type(type_name, unsafe { slice(vrs, n, "valueReferences") }?)
 }
 
 /// A getter of a variable type the model does not have (written out per type, not by a

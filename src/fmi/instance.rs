@@ -326,6 +326,15 @@ pub(crate) fn check_categories(categories: &[*const c_char]) -> Result<(), Strin
     Ok(())
 }
 
+/// A get or set of a variable type the model does not have (all its variables are reals):
+/// an empty request succeeds, any value reference is unknown.
+pub(crate) fn no_variables_of_type(type_name: &str, vrs: &[u32]) -> Result<c_int, String> {
+    match vrs.first() {
+        Some(v) => Err(format!("unknown {type_name} value reference {v} (the model has no {type_name} variables)")),
+        None => Ok(OK),
+    }
+}
+
 /// Set the (scalar) variables `vrs` to `vals` with the causality rules: inputs at any
 /// settable state, parameters only before initialization ends, nothing else. Every pair is
 /// checked first, so that a rejected call changes nothing; changed start parameters are

@@ -518,7 +518,6 @@ impl<'m> GeneralizedAlpha<'m> {
         Ok(Iterate { dq, next, iterations, updates, norm, max_theta })
     }
 
-
     /// Step until `t_end` (within h/2); returns the cumulative statistics.
     pub fn run_to(&mut self, t_end: f64) -> Result<NewtonStats, SolverError> {
         while self.t < t_end - 0.5 * self.h {
