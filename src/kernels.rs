@@ -42,6 +42,12 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// max_i |x_i| (0 for an empty slice; NaN propagates, so a non-finite vector is caught).
+#[inline(always)]
+pub(crate) fn amax(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m: f64, v| if v.abs() > m || v.is_nan() { v.abs() } else { m })
+}
+
 /// y ← y + α x.
 #[inline(always)]
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {

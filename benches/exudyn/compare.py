@@ -218,7 +218,7 @@ class ExudynModel:
         self.xi = float((xp - p0) @ chord / (chord @ chord))
         self.probe_offset = xp - ((1 - self.xi) * p0 + self.xi * p1)  # body frame, ~0 on the axis
 
-    def run(self, frame, h, end, rho, every, modified_newton=None, jacobian_per_step=False):
+    def run(self, frame, h, end, rho, every, modified_newton=None, jacobian_per_step=False, newton_tolerance=None):
         import exudyn as exu
         import exudyn.itemInterface as eii
         r, omega, e, m_s, m_c = (self.mech[k] for k in ('r', 'omega', 'e', 'slider_mass', 'crank_mass'))
@@ -304,6 +304,8 @@ class ExudynModel:
         # diverges at the second iteration on this rod and costs ~4 iterations before it is
         # updated (20-25 % slower, same answers to 1e-10 m).
         s.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = jacobian_per_step
+        if newton_tolerance is not None:  # (relative, absolute); Exudyn's default (1e-8, 1e-10)
+            s.timeIntegration.newton.relativeTolerance, s.timeIntegration.newton.absoluteTolerance = newton_tolerance
         s.timeIntegration.verboseMode = 0
         try:  # the names of 1.13.6 (the older ones still work, with a deprecation warning)
             s.show.statistics = False

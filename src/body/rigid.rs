@@ -67,10 +67,10 @@ impl Body for RigidBody {
         let (x, orient) = self.markers[k];
         let a = c.rot.to_rotation_matrix().into_inner();
         let w = c.omega;
-        out.jac_v.fill(0.0);
+        out.jac_v.as_mut_slice().fill(0.0);
         out.jac_v.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
         out.jac_v.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-a * x.cross_matrix()));
-        out.jac_w.fill(0.0);
+        out.jac_w.as_mut_slice().fill(0.0);
         out.jac_w.fixed_view_mut::<3, 3>(0, 3).copy_from(&a);
         out.position = c.r + a * x;
         out.rotation = a * orient;

@@ -528,7 +528,8 @@ impl Mechanism {
                 Attach::Marker { body, .. } => Kin::marker(m, mech.bodies[*body].vel_offset),
             }
         }
-        ev.jac.fill(0.0);
+        // (A slice fill: nalgebra's `fill` walks its generic iterator, ~10 instructions an entry.)
+        ev.jac.as_mut_slice().fill(0.0);
         let mut rows = Rows { ev, row: 0 };
         let mut slots = ws.markers.iter();
         for j in &self.joints {

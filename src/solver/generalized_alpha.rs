@@ -27,6 +27,7 @@
 
 use crate::body::Config;
 use super::saddle::BlockSaddle;
+use crate::kernels;
 use crate::mechanism::{ConstraintEval, Dynamics, Mechanism, MechanismError, Pose, Workspace};
 use nalgebra::{DMatrix, DVector, Dyn, LU, Matrix3, Vector3};
 
@@ -206,15 +207,26 @@ impl Eval {
     fn residual(&mut self, mech: &Mechanism, t: f64, q: &[Pose], v: &DVector<f64>, vdot: &DVector<f64>, lam: &DVector<f64>, p_t: &[Vec<f64>]) {
         mech.dynamics_into(q, v, p_t, &mut self.ws, &mut self.dynamics);
         mech.constraints_into(t, q, v, p_t, &mut self.ws, &mut self.cons);
-        // r = M v̇ − h + Jᵀ λ, M block diagonal by body.
+        // r = M v̇ − h + Jᵀ λ, M block diagonal by body; on slices of the column-major
+        // buffers (nalgebra's general gemv on views costs more in set-up than in flops here).
+        let nv = self.r.len();
+        let (mass, forces, vd) = (self.dynamics.mass.as_slice(), self.dynamics.forces.as_slice(), vdot.as_slice());
+        let r = self.r.as_mut_slice();
+        for (x, f) in r.iter_mut().zip(forces) {
+            *x = -f;
+        }
         for b in 0..mech.n_bodies() {
             let rg = mech.vel_range(b);
-            let (o, n) = (rg.start, rg.len());
-            let mut rb = self.r.rows_mut(o, n);
-            rb.copy_from(&self.dynamics.forces.rows(o, n));
-            rb.gemv(1.0, &self.dynamics.mass.view((o, o), (n, n)), &vdot.rows(o, n), -1.0);
+            for j in rg.clone() {
+                kernels::axpy(vd[j], &mass[j * nv + rg.start..j * nv + rg.end], &mut r[rg.clone()]);
+            }
         }
-        self.r.gemv_tr(1.0, &self.cons.jac, lam, 1.0);
+        let nc = lam.len();
+        if nc > 0 {
+            for (x, col) in r.iter_mut().zip(self.cons.jac.as_slice().chunks_exact(nc)) {
+                *x += kernels::dot(col, lam.as_slice());
+            }
+        }
     }
 }
 
@@ -595,14 +607,15 @@ impl<'m> GeneralizedAlpha<'m> {
             iterations += 1;
             mech.retract_into(&self.poses, &dq, &mut q1);
             ev.residual(mech, t1, &q1, &v1, &vdot1, &lam, &p_t1);
-            let nc = ev.cons.phi.len();
-            for i in 0..nv {
-                ev.rhs[i] = -ev.r[i] / bp;
+            let inv_bp = 1.0 / bp;
+            let (rhs_q, rhs_c) = ev.rhs.as_mut_slice().split_at_mut(nv);
+            for (x, r) in rhs_q.iter_mut().zip(ev.r.as_slice()) {
+                *x = -r * inv_bp;
             }
-            for i in 0..nc {
-                ev.rhs[nv + i] = -ev.cons.phi[i];
+            for (x, p) in rhs_c.iter_mut().zip(ev.cons.phi.as_slice()) {
+                *x = -p;
             }
-            last_residual = ev.rhs.amax();
+            last_residual = kernels::amax(ev.rhs.as_slice());
             if !last_residual.is_finite() {
                 break;
             }
@@ -622,14 +635,14 @@ impl<'m> GeneralizedAlpha<'m> {
                 return Err(SolverError::SingularMatrix { time: t1, hint: HINT_SINGULAR });
             }
             // In place (axpy): no temporaries in the iteration.
-            let delta = sol.rows(0, nv);
-            dq += delta;
-            v1.axpy(gp, &delta, 1.0);
-            vdot1.axpy(bp, &delta, 1.0);
-            a1.axpy(1.0 / (b * h * h), &delta, 1.0);
-            lam.axpy(bp, &sol.rows(nv, nc), 1.0);
-            let tol_q = self.opts.atol + self.opts.rtol * dq.amax();
-            norm = delta.amax() / tol_q;
+            let (delta, delta_lam) = sol.as_slice().split_at(nv);
+            kernels::axpy(1.0, delta, dq.as_mut_slice());
+            kernels::axpy(gp, delta, v1.as_mut_slice());
+            kernels::axpy(bp, delta, vdot1.as_mut_slice());
+            kernels::axpy(1.0 / (b * h * h), delta, a1.as_mut_slice());
+            kernels::axpy(bp, delta_lam, lam.as_mut_slice());
+            let tol_q = self.opts.atol + self.opts.rtol * kernels::amax(dq.as_slice());
+            norm = kernels::amax(delta) / tol_q;
 
             if !norm.is_finite() {
                 break;

@@ -102,7 +102,7 @@ impl BlockSaddle {
         let (n_c, n_v) = (self.n_c, self.n_v);
         debug_assert!(a.shape() == (n_v, n_v) && b.shape() == (n_c, n_v) && c.shape() == (n_c, n_v));
         self.schur_lu = None;
-        self.schur.fill(0.0);
+        self.schur.as_mut_slice().fill(0.0);
         let (a, b, c) = (a.as_slice(), b.as_slice(), c.as_slice());
         for blk in &mut self.blocks {
             let (o, n) = (blk.cols.start, blk.cols.len());
