@@ -59,15 +59,21 @@ pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 /// y ← A x for the column-major `a` (`y.len()` rows, `x.len()` columns).
 #[inline(always)]
 pub(crate) fn gemv(a: &[f64], x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    gemv_add(1.0, a, x, y);
+}
+
+/// y ← y + α A x for the column-major `a` (`y.len()` rows, `x.len()` columns).
+#[inline(always)]
+pub(crate) fn gemv_add(alpha: f64, a: &[f64], x: &[f64], y: &mut [f64]) {
     let m = y.len();
     debug_assert_eq!(a.len(), m * x.len());
-    y.fill(0.0);
-    if m == 0 {
+    if m == 0 || alpha == 0.0 {
         return;
     }
     for (col, &xj) in a.chunks_exact(m).zip(x) {
         if xj != 0.0 {
-            axpy(xj, col, y);
+            axpy(alpha * xj, col, y);
         }
     }
 }

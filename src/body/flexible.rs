@@ -11,7 +11,8 @@
 use super::{Body, Config, Marker};
 use crate::reduction::{FieldRows, PointRows, ReducedBody};
 use crate::scene::Effects;
-use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorView, DVectorViewMut, Matrix3, Rotation3, Vector3};
+use crate::kernels;
+use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 
 /// Why a body model could not be built or evaluated.
 #[derive(Debug, thiserror::Error)]
@@ -278,19 +279,23 @@ impl FlexibleBody {
         for k in n_f..n_i {
             ws.p[k] = Self::p_t_at(p_t, k - n_f);
         }
-        crate::kernels::gemv(self.i2.as_slice(), ws.p.as_slice(), ws.e.as_mut_slice());
-        let s = self.s0 + &self.s1 * &ws.p;
-        let i1p = &self.i1 * &ws.p;
+        kernels::gemv(self.i2.as_slice(), ws.p.as_slice(), ws.e.as_mut_slice());
+        // s1 p and i1 p into fixed arrays (nalgebra's product would allocate two vectors).
+        let (mut s1p, mut i1p) = ([0.0; 3], [0.0; 9]);
+        kernels::gemv(self.s1.as_slice(), ws.p.as_slice(), &mut s1p);
+        kernels::gemv(self.i1.as_slice(), ws.p.as_slice(), &mut i1p);
+        let s = self.s0 + Vector3::from(s1p);
         let mut pi = self.i0;
         for i in 0..3 {
             for j in 0..3 {
                 let ij = 3 * i + j;
-                let quad = crate::kernels::dot(ws.p.as_slice(), &ws.e.as_slice()[ij * n_i..(ij + 1) * n_i]);
+                let quad = kernels::dot(ws.p.as_slice(), &ws.e.as_slice()[ij * n_i..(ij + 1) * n_i]);
                 pi[(i, j)] += i1p[ij] + i1p[3 * j + i] + quad;
                 // C_ij (structural columns) = i1_ij + E_ji.
                 let ji = 3 * j + i;
+                let (c, i1, e) = (ws.c.as_mut_slice(), self.i1.as_slice(), ws.e.as_slice());
                 for k in 0..n_f {
-                    ws.c[(ij, k)] = self.i1[(ij, k)] + ws.e[ji * n_i + k];
+                    c[9 * k + ij] = i1[9 * k + ij] + e[ji * n_i + k];
                 }
             }
         }
@@ -327,7 +332,7 @@ impl FlexibleBody {
     /// [`FlexibleBody::evaluate_into`] into views (a mechanism's diagonal blocks).
     fn evaluate_views(&self, c: &Config, g: &Vector3<f64>, ws: &mut Workspace, m: &mut DMatrixViewMut<f64>, h: &mut DVectorViewMut<f64>) {
         #[cfg(target_arch = "x86_64")]
-        if crate::kernels::has_avx2() {
+        if kernels::has_avx2() {
             // SAFETY: the CPU has AVX2.
             return unsafe { self.evaluate_views_avx2(c, g, ws, m, h) };
         }
@@ -391,20 +396,18 @@ impl FlexibleBody {
         let j = inr.pi.trace() * Matrix3::identity() - inr.pi;
         // Body-frame gravity.
         let gb = a.transpose() * g;
-        // S̄_f ṗ_f and G_jl = C_jl ṗ_f.
-        let mut sfd = Vector3::zeros();
-        let mut gm = Matrix3::zeros();
-        for k in 0..n_f {
-            let pd = c.p_f_dot[k];
+        // S̄_f ṗ_f and G_jl = C_jl ṗ_f, on the column-major slices (s1: 3 × n_i, C: 9 × n_f).
+        let (s1, cm) = (self.s1.as_slice(), ws.c.as_slice());
+        let (mut sfd, mut gm) = ([0.0; 3], [0.0; 9]);
+        for (k, &pd) in c.p_f_dot.iter().enumerate().take(n_f) {
             for i in 0..3 {
-                sfd[i] += self.s1[(i, k)] * pd;
+                sfd[i] += s1[3 * k + i] * pd;
             }
-            for jj in 0..3 {
-                for ll in 0..3 {
-                    gm[(jj, ll)] += ws.c[(3 * jj + ll, k)] * pd;
-                }
+            for ij in 0..9 {
+                gm[ij] += cm[9 * k + ij] * pd;
             }
         }
+        let (sfd, gm) = (Vector3::from(sfd), Matrix3::from_row_slice(&gm));
         let h_r = -a * (w.cross(&w.cross(&s)) + 2.0 * w.cross(&sfd)) + self.mass * g;
         let h_w = -w.cross(&(j * w)) - 2.0 * (w * gm.trace() - gm.transpose() * w) + s.cross(&gb);
         h.fixed_rows_mut::<3>(0).copy_from(&h_r);
@@ -412,32 +415,25 @@ impl FlexibleBody {
         if n_f == 0 {
             return;
         }
-        // W = ω̃ω̃ = ωωᵀ − |ω|² I.
+        // W = ω̃ω̃ = ωωᵀ − |ω|² I, row-major like the rows 3i + j of C.
         let wm = w * w.transpose() - w.norm_squared() * Matrix3::identity();
-        let mut hf = h.rows_mut(6, n_f);
-        hf.fill(0.0);
-        for ij in 0..9 {
-            let wij = wm[(ij / 3, ij % 3)];
-            if wij != 0.0 {
-                hf.axpy(-wij, &ws.c.row(ij).transpose(), 1.0);
-            }
+        let wm: [f64; 9] = std::array::from_fn(|ij| wm[(ij / 3, ij % 3)]);
+        let hf = &mut h.as_mut_slice()[6..6 + n_f];
+        // −Σ_ij W_ij C_ij,k + s̄_k · g_b.
+        for (k, x) in hf.iter_mut().enumerate() {
+            let sk = &s1[3 * k..3 * k + 3];
+            *x = sk[0] * gb[0] + sk[1] * gb[1] + sk[2] * gb[2] - kernels::dot(&wm, &cm[9 * k..9 * k + 9]);
         }
-        let pfd = DVectorView::from_slice(c.p_f_dot, n_f);
-        let pf = DVectorView::from_slice(c.p_f, n_f);
         for k in 0..3 {
-            hf.gemv(2.0 * w[k], &self.gyro[k], &pfd, 1.0);
+            kernels::gemv_add(2.0 * w[k], self.gyro[k].as_slice(), c.p_f_dot, hf);
         }
-        for k in 0..n_f {
-            let sk = Vector3::new(self.s1[(0, k)], self.s1[(1, k)], self.s1[(2, k)]);
-            hf[k] += sk.dot(&gb);
-        }
-        hf.gemv(-1.0, &self.k_ff, &pf, 1.0);
+        kernels::gemv_add(-1.0, self.k_ff.as_slice(), c.p_f, hf);
         if let Some(d) = &self.d_ff {
-            hf.gemv(-1.0, d, &pfd, 1.0);
+            kernels::gemv_add(-1.0, d.as_slice(), c.p_f_dot, hf);
         }
         if let Some(kft) = &self.k_ft {
             if !c.p_t.is_empty() {
-                hf.gemv(-1.0, kft, &DVectorView::from_slice(c.p_t, self.n_t), 1.0);
+                kernels::gemv_add(-1.0, kft.as_slice(), &c.p_t[..self.n_t], hf);
             }
         }
     }
@@ -596,11 +592,13 @@ pub(crate) fn velocity_vector(c: &Config) -> DVector<f64> {
 
 /// `rows · v` for 3 × n rows.
 fn rows_times(rows: &DMatrix<f64>, v: &[f64]) -> Vector3<f64> {
-    let mut out = Vector3::zeros();
-    for (j, &x) in v.iter().enumerate().take(rows.ncols()) {
-        out += rows.fixed_view::<3, 1>(0, j) * x;
+    let mut out = [0.0; 3];
+    for (col, &x) in rows.as_slice().chunks_exact(3).zip(v) {
+        for i in 0..3 {
+            out[i] += col[i] * x;
+        }
     }
-    out
+    Vector3::from(out)
 }
 
 /// Left Jacobian of SO(3): for E = exp(θ̃), Ė Eᵀ = (J_l(θ) θ̇)~.
@@ -714,9 +712,12 @@ impl Body for FlexibleBody {
         jac_w.fixed_view_mut::<3, 3>(0, 0).fill(0.0);
         jac_w.fixed_view_mut::<3, 3>(0, 3).copy_from(&a);
         let ajl = a * jl;
-        for j in 0..n_f {
-            jac_v.fixed_view_mut::<3, 1>(0, 6 + j).copy_from(&(a * it.t_f.fixed_view::<3, 1>(0, j)));
-            jac_w.fixed_view_mut::<3, 1>(0, 6 + j).copy_from(&(ajl * it.r_f.fixed_view::<3, 1>(0, j)));
+        // Structural columns A t_f,j and A J_l r_f,j, on the column-major slices.
+        let (jv, jw) = (&mut jac_v.as_mut_slice()[18..18 + 3 * n_f], &mut jac_w.as_mut_slice()[18..18 + 3 * n_f]);
+        let cols = it.t_f.as_slice().chunks_exact(3).zip(it.r_f.as_slice().chunks_exact(3));
+        for ((cv, cw), (tf, rf)) in jv.chunks_exact_mut(3).zip(jw.chunks_exact_mut(3)).zip(cols) {
+            cv.copy_from_slice((a * Vector3::new(tf[0], tf[1], tf[2])).as_slice());
+            cw.copy_from_slice((ajl * Vector3::new(rf[0], rf[1], rf[2])).as_slice());
         }
         let jthd = jl * thd;
         out.position = c.r + a * u;

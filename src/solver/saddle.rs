@@ -80,7 +80,8 @@ impl BlockSaddle {
 
     /// Factorise S from its blocks: `a` (n_v × n_v, block diagonal over the bodies; only the
     /// lower triangle of each block is read), `b` = B and `c` = C (n_c × n_v, zero outside
-    /// the structure's rows). `false` when a body block is not positive definite or Σ is
+    /// the structure's rows; C = J T differs from B = J at most in each body's rotation
+    /// columns 3..6, which is where the two are compared). `false` when a body block is not positive definite or Σ is
     /// singular to working precision (the factorisation is then unusable).
     pub fn factor(&mut self, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>) -> bool {
         #[cfg(target_arch = "x86_64")]
@@ -114,7 +115,10 @@ impl BlockSaddle {
             }
             // When the body's rows of C equal those of B (the solver leaves T out for small
             // rotation increments) V_k = W_k: half the substitutions.
-            blk.v_is_w = b[o * n_c..(o + n) * n_c] == c[o * n_c..(o + n) * n_c];
+            // C = J T differs from B = J at most in each body's rotation columns 3..6.
+            debug_assert!(b[o * n_c..(o + 3) * n_c] == c[o * n_c..(o + 3) * n_c]);
+            debug_assert!(b[(o + 6) * n_c..(o + n) * n_c] == c[(o + 6) * n_c..(o + n) * n_c]);
+            blk.v_is_w = b[(o + 3) * n_c..(o + 6) * n_c] == c[(o + 3) * n_c..(o + 6) * n_c];
             for (p, &r) in blk.rows.iter().enumerate() {
                 for i in 0..n {
                     blk.w[p * n + i] = b[(o + i) * n_c + r];
