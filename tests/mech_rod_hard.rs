@@ -559,3 +559,48 @@ fn newton_iterations_per_step_on_the_default_scenes() {
     }
 }
 
+
+/// What the Newton tolerance costs and leaves (`solver.newton_rtol`), on the slider-crank
+/// with an elastic rod over 0.02 s: the answer at the default 1e-9 against a tight 1e-12
+/// (the Newton error) lies at least a thousand times below the step's own error (h against
+/// h/2, both tight) in the slider position and the mid-span deflection, and the iterations
+/// per step rise as the tolerance tightens (loosening to 1e-6 saves some). Measured: Newton
+/// error 1e-10–1e-9 m against a step error of 1e-6–1e-5 m (docs/performance.md, "Newton
+/// tolerance", has the full-length figures).
+#[test]
+fn newton_tolerance_error_and_cost() {
+    let mut scene = load_scene("slider_crank_elastic");
+    let rb = reduce(&scene);
+    let model = build(&scene, &rb);
+    let end = 0.02;
+    let mut run = |h: f64, rtol: f64| {
+        scene.solver.step = h;
+        scene.solver.newton_rtol = rtol;
+        // The tight runs tighten the absolute part too (1e-11 would bound them).
+        scene.solver.newton_atol = if rtol < 1e-9 { 1e-14 } else { 1e-11 };
+        let mut s = monolithic::solver(&scene, &model).unwrap();
+        let mut samples = Vec::new();
+        let every = (1e-4 / h).round() as usize;
+        for k in 0..(end / h).round() as usize {
+            s.step().unwrap();
+            if (k + 1) % every == 0 {
+                samples.push(monolithic::sample(&model, &s));
+            }
+        }
+        (samples, s.stats().iterations as f64 / s.stats().steps as f64)
+    };
+    let (tight, it_tight) = run(1e-4, 1e-12);
+    let (default, it_default) = run(1e-4, 1e-9);
+    let (loose, it_loose) = run(1e-4, 1e-6);
+    let (half, _) = run(5e-5, 1e-12);
+    // Max over the samples of |a − b| in column q (2 slider, 3/4 deflection y/z).
+    let diff = |a: &[[f64; 8]], b: &[[f64; 8]], q: usize| a.iter().zip(b).map(|(x, y)| (x[q] - y[q]).abs()).fold(0.0, f64::max);
+    for (q, name) in [(2, "slider position"), (3, "deflection y"), (4, "deflection z")] {
+        let newton = diff(&default, &tight, q);
+        let step = diff(&tight, &half, q);
+        eprintln!("{name}: Newton error {newton:.2e} m at 1e-9 ({:.2e} at 1e-6), step error {step:.2e} m", diff(&loose, &tight, q));
+        assert!(newton < 1e-3 * step, "{name}: Newton error {newton:e} against step error {step:e}");
+    }
+    eprintln!("iterations per step: {it_loose} (1e-6), {it_default} (1e-9), {it_tight} (1e-12)");
+    assert!(it_loose < it_default && it_default < it_tight, "{it_loose} {it_default} {it_tight}");
+}

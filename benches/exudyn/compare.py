@@ -57,9 +57,12 @@ def log(*a):
 # Scene and thermoflex side
 # --------------------------------------------------------------------------------------
 
-def comparison_scene(src_text, modes, damping, step, end, every, frame):
+QUANTITIES = ('slider_position', 'rod_midspan_deflection_y', 'rod_midspan_deflection_z', 'rod_elongation')
+
+
+def comparison_scene(src_text, modes, damping, step, end, every, frame, newton=None):
     """The scene's text with [reduction], [solver], [output] replaced, body.frame set and a
-    new name."""
+    new name; `newton` = (newton_rtol, newton_atol) or None for thermoflex's defaults."""
     out, skip, section = [], False, None
     for line in src_text.splitlines():
         s = line.strip()
@@ -78,6 +81,7 @@ def comparison_scene(src_text, modes, damping, step, end, every, frame):
     out += [
         '', '[reduction]', f'structural_modes = {modes}', f'damping_ratio = {damping!r}',
         '', '[solver]', f'end_time = {end!r}', f'step = {step!r}', f'rho_inf = {{rho}}',
+    ] + ([f'newton_rtol = {newton[0]!r}', f'newton_atol = {newton[1]!r}'] if newton else []) + [
         '', '[output]', f'every = {every}', 'vtk = false', 'plots = false', '',
     ]
     return '\n'.join(out)
@@ -374,6 +378,13 @@ def main():
                     help="tuned (default): Exudyn's fast module (exudynCPPfast, no range checks) and a "
                          "Jacobian update at every step, the fastest settings found that keep its answers "
                          "(docs/performance.md); default: its regular module and default solver settings")
+    ap.add_argument('--tf-newton', type=float, nargs=2, metavar=('RTOL', 'ATOL'), default=None,
+                    help="thermoflex's Newton tolerances (scene solver.newton_rtol, newton_atol; default its defaults 1e-9, 1e-11)")
+    ap.add_argument('--exudyn-newton', type=float, nargs=2, metavar=('REL', 'ABS'), default=None,
+                    help="Exudyn's newton.relativeTolerance and absoluteTolerance (default its defaults 1e-8, 1e-10)")
+    ap.add_argument('--newton-error', action='store_true',
+                    help='also run each tool once per frame at tight Newton tolerances (1e-12, 1e-14) and report '
+                         'the Newton error of the timed runs (their max difference from the tight run)')
     ap.add_argument('--out', default=None)
     ap.add_argument('--md', default=str(REPO / 'benches' / 'exudyn' / 'results.md'))
     ap.add_argument('--no-build', action='store_true')
@@ -402,7 +413,7 @@ def main():
     scene_files, reports = {}, {}
     try:
         for fr in frames:
-            text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr).replace('{rho}', repr(rho))
+            text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr, a.tf_newton).replace('{rho}', repr(rho))
             # Next to the original, so relative mesh paths still resolve.
             scene_files[fr] = scene_path.parent / f'.exudyn_compare_{fr}.toml'
             scene_files[fr].write_text(text)
@@ -442,7 +453,8 @@ def main():
                     sys.exit(f'thermoflex ({fr}) did not finish: {tf_sum[fr]["error"]}')
                 tf_us[fr].append(tf_sum[fr]['us_per_step'])
                 tf_cpu[fr].append(1e6 * tf_sum[fr]['cpu_s'] / max(tf_sum[fr]['steps'], 1))
-                ex_stats[fr], ex_hist[fr] = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton, jacobian_per_step=a.exudyn == 'tuned')
+                ex_stats[fr], ex_hist[fr] = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton, jacobian_per_step=a.exudyn == 'tuned',
+                                                    newton_tolerance=a.exudyn_newton)
                 if not ex_stats[fr]['ok']:
                     sys.exit(f'Exudyn ({fr}) did not finish the run')
                 ex_us[fr].append(1e6 * ex_stats[fr]['steps_s'] / ex_stats[fr]['steps'])
@@ -450,12 +462,26 @@ def main():
                 ex_init.append(ex_stats[fr]['init_s'])
             log(f'  run {k + 1}/{a.runs}: ' + ', '.join(f'{fr}: thermoflex {tf_us[fr][-1]:.1f}, Exudyn {ex_us[fr][-1]:.1f}' for fr in frames)
                 + ' us/step')
+        # Each tool's Newton error: the timed run against one at tight tolerances.
+        newton_err = {}
+        if a.newton_error:
+            tight = (1e-12, 1e-14)
+            for fr in frames:
+                text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr, tight).replace('{rho}', repr(rho))
+                scene_files[fr + '_tight'] = scene_path.parent / f'.exudyn_compare_{fr}_tight.toml'
+                scene_files[fr + '_tight'].write_text(text)
+                _, tf_tight = run_thermoflex(tf, scene_files[fr + '_tight'], out / f'body_{fr}' / 'body.tfbody', out / f'tf_{fr}_tight')
+                _, ex_tight = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton, jacobian_per_step=a.exudyn == 'tuned',
+                                      newton_tolerance=tight)
+                for q in QUANTITIES:
+                    newton_err[fr, q] = (float(np.max(np.abs(tf_hist[fr][q] - tf_tight[q]))),
+                                         float(np.max(np.abs(ex_hist[fr][q] - ex_tight[q]))))
     finally:
         for f in scene_files.values():
             f.unlink(missing_ok=True)
 
     # Differences at the common sample times.
-    quantities = ('slider_position', 'rod_midspan_deflection_y', 'rod_midspan_deflection_z', 'rod_elongation')
+    quantities = QUANTITIES
     diffs = {}
     for fr in frames:
         t = tf_hist[fr]['time']
@@ -532,6 +558,21 @@ def main():
         for q in quantities:
             dmax, tmax, emax = diffs[fr, q]
             lines.append(f'| {fr} | {q} | {dmax:.3e} | {tmax:.3e} | {emax:.3e} |')
+    if newton_err:
+        tf_tol = a.tf_newton or (1e-9, 1e-11)
+        ex_tol = a.exudyn_newton or (1e-8, 1e-10)
+        lines += [
+            '',
+            f'Newton error of the timed runs (thermoflex newton_rtol, newton_atol = {tf_tol[0]:g}, {tf_tol[1]:g}; Exudyn '
+            f'relativeTolerance, absoluteTolerance = {ex_tol[0]:g}, {ex_tol[1]:g}): max over the samples of |timed run − '
+            'the same tool at tolerances 1e-12, 1e-14|:',
+            '',
+            '| frame | quantity (m) | thermoflex | Exudyn |',
+            '| --- | --- | ---: | ---: |',
+        ]
+        for fr in frames:
+            for q in quantities:
+                lines.append(f'| {fr} | {q} | {newton_err[fr, q][0]:.2e} | {newton_err[fr, q][1]:.2e} |')
     lines += [
         '',
         f'Fixed-interface eigenfrequencies, max relative difference thermoflex vs Exudyn: {freq_dev:.1e} '

@@ -432,6 +432,14 @@ pub struct SolverSettings {
     /// Spectral radius at infinity ρ∞ of generalized-α, in [0, 1].
     #[serde(default = "default_rho_inf")]
     pub rho_inf: f64,
+    /// Newton tolerances: a step has converged when every component of the estimated
+    /// remaining correction of Δq is within `newton_atol` + `newton_rtol` ‖Δq‖∞ (m, rad and
+    /// p_f units; see `solver::SolverOptions`; docs/performance.md measures the Newton
+    /// error they leave and what they cost).
+    #[serde(default = "default_newton_rtol")]
+    pub newton_rtol: f64,
+    #[serde(default = "default_newton_atol")]
+    pub newton_atol: f64,
 }
 
 fn default_end_time() -> f64 {
@@ -443,10 +451,22 @@ fn default_step() -> f64 {
 fn default_rho_inf() -> f64 {
     0.8
 }
+fn default_newton_rtol() -> f64 {
+    crate::solver::SolverOptions::default().rtol
+}
+fn default_newton_atol() -> f64 {
+    crate::solver::SolverOptions::default().atol
+}
 
 impl Default for SolverSettings {
     fn default() -> Self {
-        SolverSettings { end_time: default_end_time(), step: default_step(), rho_inf: default_rho_inf() }
+        SolverSettings {
+            end_time: default_end_time(),
+            step: default_step(),
+            rho_inf: default_rho_inf(),
+            newton_rtol: default_newton_rtol(),
+            newton_atol: default_newton_atol(),
+        }
     }
 }
 

@@ -392,5 +392,17 @@ impl Checker {
         if self.finite("solver.rho_inf", v.rho_inf, "spectral radius ρ∞") && !(0.0..=1.0).contains(&v.rho_inf) {
             self.fail("solver.rho_inf", format!("expected 0 <= ρ∞ <= 1, got {}", v.rho_inf));
         }
+        // Looser than 1e-3 of the step's increment, the Newton error would rival the
+        // integrator's own.
+        if self.finite("solver.newton_rtol", v.newton_rtol, "Newton relative tolerance")
+            && !(v.newton_rtol > 0.0 && v.newton_rtol <= 1e-3)
+        {
+            self.fail("solver.newton_rtol", format!("expected 0 < newton_rtol <= 1e-3, got {}", v.newton_rtol));
+        }
+        if self.finite("solver.newton_atol", v.newton_atol, "Newton absolute tolerance")
+            && !(v.newton_atol > 0.0 && v.newton_atol <= 1e-6)
+        {
+            self.fail("solver.newton_atol", format!("expected 0 < newton_atol <= 1e-6, got {}", v.newton_atol));
+        }
     }
 }
