@@ -24,6 +24,22 @@ use nalgebra::{DMatrix, DVector, Dyn, LU};
 use crate::kernels;
 use std::ops::Range;
 
+/// `with_n!(n, |m| body)`: `body` with `m` = n, compiled twice — once with the constant 6 (a
+/// rigid body's block, where the inlined kernels then unroll: most of a factorisation's
+/// kernel calls are on these short blocks, 2 % fewer instructions per step on the
+/// slider-crank) and once for any n.
+macro_rules! with_n {
+    ($n:expr, |$m:ident| $body:expr) => {
+        if $n == 6 {
+            let $m = 6;
+            $body
+        } else {
+            let $m = $n;
+            $body
+        }
+    };
+}
+
 /// One body's part of the factorisation; matrices column-major in flat buffers (the blocks
 /// are small, 6–30 rows, where nalgebra's general kernels cost more in overhead than in
 /// flops).
@@ -110,7 +126,7 @@ impl BlockSaddle {
             for j in 0..n {
                 blk.l[j * n + j..(j + 1) * n].copy_from_slice(&a[(o + j) * n_v + o + j..(o + j) * n_v + o + n]);
             }
-            if !cholesky_in_place(&mut blk.l, &mut blk.inv_diag, n) {
+            if !with_n!(n, |n| cholesky_in_place(&mut blk.l, &mut blk.inv_diag, n)) {
                 return false;
             }
             // When the body's rows of C equal those of B (the solver leaves T out for small
@@ -129,10 +145,12 @@ impl BlockSaddle {
                     }
                 }
             }
-            forward_substitute(&blk.l, &blk.inv_diag, n, &mut blk.w);
-            if !blk.v_is_w {
-                forward_substitute(&blk.l, &blk.inv_diag, n, &mut blk.v);
-            }
+            with_n!(n, |n| {
+                forward_substitute(&blk.l, &blk.inv_diag, n, &mut blk.w);
+                if !blk.v_is_w {
+                    forward_substitute(&blk.l, &blk.inv_diag, n, &mut blk.v);
+                }
+            });
             // Σ += V_kᵀ W_k, symmetric when V_k = W_k: one triangle then.
             let v = blk.v();
             for (p, &rp) in blk.rows.iter().enumerate() {
@@ -193,7 +211,7 @@ impl BlockSaddle {
         for blk in &self.blocks {
             let n = blk.cols.len();
             let y = &mut xv[blk.cols.clone()];
-            forward_substitute(&blk.l, &blk.inv_diag, n, y);
+            with_n!(n, |n| forward_substitute(&blk.l, &blk.inv_diag, n, y));
             let v = blk.v();
             for (p, &r) in blk.rows.iter().enumerate() {
                 xc[r] += kernels::dot(&v[p * n..(p + 1) * n], y);
@@ -214,7 +232,7 @@ impl BlockSaddle {
             for (p, &r) in blk.rows.iter().enumerate() {
                 kernels::axpy(-xc[r], &blk.w[p * n..(p + 1) * n], y);
             }
-            back_substitute(&blk.l, &blk.inv_diag, n, y);
+            with_n!(n, |n| back_substitute(&blk.l, &blk.inv_diag, n, y));
         }
         true
     }
