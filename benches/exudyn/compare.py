@@ -15,7 +15,8 @@ Options: --scene (default scenes/slider_crank_elastic.toml), --modes, --step (de
 scene's), --end, --runs, --damping (modal damping ratio in both, default 0), --every,
 --frame chord|first_interface|both (default both), --exudyn tuned|default (default tuned:
 Exudyn's fast module and a Jacobian update per step, its fastest settings that keep the
-answers), --exudyn-full-newton, --out (work
+answers), --exudyn-full-newton, --tf-newton RTOL ATOL, --exudyn-newton REL ABS, --newton-error
+(each tool's Newton error against a run of itself at 1e-12 / 1e-14), --out (work
 folder, default $CARGO_TARGET_DIR/exudyn-compare), --md (Markdown table, default
 benches/exudyn/results.md; '' for none), --no-build.
 
