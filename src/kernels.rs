@@ -102,5 +102,21 @@ mod tests {
         let mut z = b[..15].to_vec();
         axpy(2.0, m, &mut z);
         assert!(z.iter().zip(m.iter().zip(&b)).all(|(z, (m, b))| (z - (b + 2.0 * m)).abs() < 1e-15));
+        // gemv_add accumulates α A x onto y.
+        let mut w = [1.0; 5];
+        gemv_add(-0.5, m, &x, &mut w);
+        for i in 0..5 {
+            assert!((w[i] - (1.0 - 0.5 * y[i])).abs() < 1e-15, "row {i}");
+        }
+    }
+
+    #[test]
+    fn amax_is_the_largest_magnitude_and_propagates_nan() {
+        assert_eq!(amax(&[]), 0.0);
+        assert_eq!(amax(&[1.0, -3.0, 2.0]), 3.0);
+        // A NaN anywhere, first or later, makes it NaN (the Newton loop stops on it).
+        assert!(amax(&[f64::NAN, 5.0]).is_nan());
+        assert!(amax(&[1.0, f64::NAN, 5.0]).is_nan());
+        assert_eq!(amax(&[1.0, f64::NEG_INFINITY]), f64::INFINITY);
     }
 }
