@@ -50,7 +50,7 @@ fn main() {
         loads: Loads::default(),
         effects: EffectSwitches::default(),
         reduction: ReductionSettings { structural_modes: 8, thermal_modes: 6, ..ReductionSettings::default() },
-        solver: SolverSettings { end_time: 0.2, step: 1e-4, rho_inf: 0.8 },
+        solver: SolverSettings { end_time: 0.2, step: 1e-4, rho_inf: 0.8, ..SolverSettings::default() },
         output: OutputSettings::default(),
     };
     if let Err(e) = validate(&scene) {
