@@ -559,7 +559,6 @@ fn newton_iterations_per_step_on_the_default_scenes() {
     }
 }
 
-
 /// What the Newton tolerance costs and leaves (`solver.newton_rtol`), on the slider-crank
 /// with an elastic rod over 0.02 s: the answer at the default 1e-9 against a tight 1e-12
 /// (the Newton error) lies at least a thousand times below the step's own error (h against

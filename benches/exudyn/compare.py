@@ -412,12 +412,20 @@ def main():
     shutil.copy2(target / 'release' / 'examples' / 'export_fe', exporter)
 
     scene_files, reports = {}, {}
+
+    def write_scene(fr, newton, suffix=''):
+        """The comparison scene of frame `fr`, next to the original so that relative mesh paths
+        still resolve (removed at the end); returns its text."""
+        text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr, newton).replace('{rho}', repr(rho))
+        scene_files[fr + suffix] = scene_path.parent / f'.exudyn_compare_{fr}{suffix}.toml'
+        scene_files[fr + suffix].write_text(text)
+        return text
+
+    # Exudyn's solver options of every run but the tolerances.
+    ex_opts = dict(modified_newton=False if a.exudyn_full_newton else None, jacobian_per_step=a.exudyn == 'tuned')
     try:
         for fr in frames:
-            text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr, a.tf_newton).replace('{rho}', repr(rho))
-            # Next to the original, so relative mesh paths still resolve.
-            scene_files[fr] = scene_path.parent / f'.exudyn_compare_{fr}.toml'
-            scene_files[fr].write_text(text)
+            text = write_scene(fr, a.tf_newton)
             (out / f'scene_{fr}.toml').write_text(text)
             r = subprocess.run([str(tf), 'reduce', str(scene_files[fr]), '--out', str(out / f'body_{fr}')], capture_output=True, text=True)
             if r.returncode != 0:
@@ -446,7 +454,6 @@ def main():
         ex_cpu = {fr: [] for fr in frames}
         ex_init = []
         tf_sum, tf_hist, ex_stats, ex_hist = {}, {}, {}, {}
-        newton = False if a.exudyn_full_newton else None
         for k in range(a.runs):
             for fr in frames:
                 tf_sum[fr], tf_hist[fr] = run_thermoflex(tf, scene_files[fr], out / f'body_{fr}' / 'body.tfbody', out / f'tf_{fr}_run{k}')
@@ -454,8 +461,7 @@ def main():
                     sys.exit(f'thermoflex ({fr}) did not finish: {tf_sum[fr]["error"]}')
                 tf_us[fr].append(tf_sum[fr]['us_per_step'])
                 tf_cpu[fr].append(1e6 * tf_sum[fr]['cpu_s'] / max(tf_sum[fr]['steps'], 1))
-                ex_stats[fr], ex_hist[fr] = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton, jacobian_per_step=a.exudyn == 'tuned',
-                                                    newton_tolerance=a.exudyn_newton)
+                ex_stats[fr], ex_hist[fr] = exm.run(fr, h, a.end, rho, a.every, newton_tolerance=a.exudyn_newton, **ex_opts)
                 if not ex_stats[fr]['ok']:
                     sys.exit(f'Exudyn ({fr}) did not finish the run')
                 ex_us[fr].append(1e6 * ex_stats[fr]['steps_s'] / ex_stats[fr]['steps'])
@@ -468,12 +474,9 @@ def main():
         if a.newton_error:
             tight = (1e-12, 1e-14)
             for fr in frames:
-                text = comparison_scene(scene_path.read_text(), a.modes, a.damping, h, a.end, a.every, fr, tight).replace('{rho}', repr(rho))
-                scene_files[fr + '_tight'] = scene_path.parent / f'.exudyn_compare_{fr}_tight.toml'
-                scene_files[fr + '_tight'].write_text(text)
+                write_scene(fr, tight, '_tight')
                 _, tf_tight = run_thermoflex(tf, scene_files[fr + '_tight'], out / f'body_{fr}' / 'body.tfbody', out / f'tf_{fr}_tight')
-                _, ex_tight = exm.run(fr, h, a.end, rho, a.every, modified_newton=newton, jacobian_per_step=a.exudyn == 'tuned',
-                                      newton_tolerance=tight)
+                _, ex_tight = exm.run(fr, h, a.end, rho, a.every, newton_tolerance=tight, **ex_opts)
                 for q in QUANTITIES:
                     newton_err[fr, q] = (float(np.max(np.abs(tf_hist[fr][q] - tf_tight[q]))),
                                          float(np.max(np.abs(ex_hist[fr][q] - ex_tight[q]))))
@@ -482,11 +485,10 @@ def main():
             f.unlink(missing_ok=True)
 
     # Differences at the common sample times.
-    quantities = QUANTITIES
     diffs = {}
     for fr in frames:
         t = tf_hist[fr]['time']
-        for q in quantities:
+        for q in QUANTITIES:
             ex_q = np.interp(t, ex_hist[fr]['time'], ex_hist[fr][q])
             diffs[fr, q] = (float(np.max(np.abs(tf_hist[fr][q] - ex_q))), float(np.max(np.abs(tf_hist[fr][q]))), float(np.max(np.abs(ex_q))))
     t_ex = ex_hist[frames[0]]['time']
@@ -556,7 +558,7 @@ def main():
         '| --- | --- | ---: | ---: | ---: |',
     ]
     for fr in frames:
-        for q in quantities:
+        for q in QUANTITIES:
             dmax, tmax, emax = diffs[fr, q]
             lines.append(f'| {fr} | {q} | {dmax:.3e} | {tmax:.3e} | {emax:.3e} |')
     if newton_err:
@@ -572,7 +574,7 @@ def main():
             '| --- | --- | ---: | ---: |',
         ]
         for fr in frames:
-            for q in quantities:
+            for q in QUANTITIES:
                 lines.append(f'| {fr} | {q} | {newton_err[fr, q][0]:.2e} | {newton_err[fr, q][1]:.2e} |')
     lines += [
         '',

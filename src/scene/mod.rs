@@ -438,6 +438,7 @@ pub struct SolverSettings {
     /// error they leave and what they cost).
     #[serde(default = "default_newton_rtol")]
     pub newton_rtol: f64,
+    /// The absolute part of the Newton tolerance (see `newton_rtol`).
     #[serde(default = "default_newton_atol")]
     pub newton_atol: f64,
 }

@@ -56,6 +56,14 @@ impl Checker {
         }
     }
 
+    /// 0 < v ≤ max, named by the key's last part ("expected 0 < newton_rtol <= 1e-3").
+    fn positive_at_most(&mut self, key: &str, v: f64, what: &str, max: f64) {
+        if self.finite(key, v, what) && !(v > 0.0 && v <= max) {
+            let name = key.rsplit('.').next().unwrap_or(key);
+            self.fail(key, format!("expected 0 < {name} <= {max:e} ({what}), got {v}"));
+        }
+    }
+
     fn non_negative(&mut self, key: &str, v: f64, what: &str) {
         if self.finite(key, v, what) && v < 0.0 {
             self.fail(key, format!("expected a number >= 0 ({what}), got {v}"));
@@ -394,15 +402,7 @@ impl Checker {
         }
         // Looser than 1e-3 of the step's increment, the Newton error would rival the
         // integrator's own.
-        if self.finite("solver.newton_rtol", v.newton_rtol, "Newton relative tolerance")
-            && !(v.newton_rtol > 0.0 && v.newton_rtol <= 1e-3)
-        {
-            self.fail("solver.newton_rtol", format!("expected 0 < newton_rtol <= 1e-3, got {}", v.newton_rtol));
-        }
-        if self.finite("solver.newton_atol", v.newton_atol, "Newton absolute tolerance")
-            && !(v.newton_atol > 0.0 && v.newton_atol <= 1e-6)
-        {
-            self.fail("solver.newton_atol", format!("expected 0 < newton_atol <= 1e-6, got {}", v.newton_atol));
-        }
+        self.positive_at_most("solver.newton_rtol", v.newton_rtol, "Newton relative tolerance", 1e-3);
+        self.positive_at_most("solver.newton_atol", v.newton_atol, "Newton absolute tolerance", 1e-6);
     }
 }

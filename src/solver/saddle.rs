@@ -97,8 +97,9 @@ impl BlockSaddle {
     /// Factorise S from its blocks: `a` (n_v × n_v, block diagonal over the bodies; only the
     /// lower triangle of each block is read), `b` = B and `c` = C (n_c × n_v, zero outside
     /// the structure's rows; C = J T differs from B = J at most in each body's rotation
-    /// columns 3..6, which is where the two are compared). `false` when a body block is not positive definite or Σ is
-    /// singular to working precision (the factorisation is then unusable).
+    /// columns 3..6, which is where the two are compared). `false` when a body block is not
+    /// positive definite or Σ is singular to working precision (the factorisation is then
+    /// unusable).
     pub fn factor(&mut self, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>) -> bool {
         #[cfg(target_arch = "x86_64")]
         if kernels::has_avx2() {
