@@ -6,7 +6,7 @@
 #[path = "../tests/body_common/mod.rs"]
 mod body_common;
 
-use body_common::{build, Rng, Spec, State};
+use body_common::{Rng, Spec, State, build};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::hint::black_box;
@@ -32,13 +32,13 @@ fn bench(c: &mut Criterion) {
     c.bench_function("flexible n_f=14 n_t=12: mass_matrix + forces (trait)", |b| {
         b.iter(|| black_box(body.mass_matrix(black_box(&cfg))[(0, 0)] + body.forces(&cfg, &g)[0]))
     });
-    c.bench_function("flexible n_f=14 n_t=12: one marker", |b| b.iter(|| black_box(body.marker(1, black_box(&cfg)).position)));
+    c.bench_function("flexible n_f=14 n_t=12: one marker", |b| {
+        b.iter(|| black_box(body.marker(1, black_box(&cfg)).position))
+    });
     let fb = FreeBody::new(&s.rb).expect("free body");
     let u = fb.zero_inputs();
     let p_t0: Vec<f64> = vec![1.0; fb.thermal().n_t()];
-    let x = fb
-        .initial_state(st.r, st.rot, &st.p_f, st.r_dot, st.omega, &st.p_f_dot, &p_t0)
-        .expect("state");
+    let x = fb.initial_state(st.r, st.rot, &st.p_f, st.r_dot, st.omega, &st.p_f_dot, &p_t0).expect("state");
     c.bench_function("free body n_f=14 n_t=12: derivatives", |b| {
         b.iter(|| black_box(fb.derivatives(0.0, black_box(x.as_slice()), &u).expect("derivatives")[0]))
     });

@@ -21,13 +21,34 @@ fn bench(c: &mut Criterion) {
     fmi_common::write_default_resources(&dir);
     let guid = CString::new(thermoflex::fmi::resources::guid(&dir).unwrap()).unwrap();
     let uri = CString::new(format!("file://{}", dir.display())).unwrap();
-    let callbacks = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: null_mut() };
-    let instantiate = || unsafe { fmi2Instantiate(c"bench".as_ptr(), fmi2ModelExchange, guid.as_ptr(), uri.as_ptr(), &callbacks, fmi2False, fmi2False) };
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
+    let instantiate = || unsafe {
+        fmi2Instantiate(
+            c"bench".as_ptr(),
+            fmi2ModelExchange,
+            guid.as_ptr(),
+            uri.as_ptr(),
+            &callbacks,
+            fmi2False,
+            fmi2False,
+        )
+    };
     let me = instantiate();
     assert!(!me.is_null());
     let model = thermoflex::fmi::core::Model::new(fmi_common::default_body()).unwrap();
     let n = model.n_states();
-    let outputs: Vec<u32> = model.variables().iter().filter(|v| matches!(v.slot, thermoflex::fmi::core::Slot::Output(_))).map(|v| v.value_reference).collect();
+    let outputs: Vec<u32> = model
+        .variables()
+        .iter()
+        .filter(|v| matches!(v.slot, thermoflex::fmi::core::Slot::Output(_)))
+        .map(|v| v.value_reference)
+        .collect();
     let hot = model.variables().iter().find(|v| v.name == "patch.hot_band.temperature").unwrap().value_reference;
     unsafe {
         assert_eq!(fmi2SetupExperiment(me, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
@@ -39,7 +60,8 @@ fn bench(c: &mut Criterion) {
         assert_eq!(fmi2SetReal(me, &hot, 1, &400.0), fmi2OK);
     }
     // A deformed, moving, warm state: every term of the ODE is evaluated.
-    let x: Vec<f64> = (0..n).map(|i| model.nominals()[i] * (0.3 * (i as f64 * 1.3).sin() + if i == 3 { 1.0 } else { 0.0 })).collect();
+    let x: Vec<f64> =
+        (0..n).map(|i| model.nominals()[i] * (0.3 * (i as f64 * 1.3).sin() + if i == 3 { 1.0 } else { 0.0 })).collect();
     let mut dx = vec![0.0; n];
     c.bench_function("fmi2SetContinuousStates + fmi2GetDerivatives (default rod, 47 states)", |b| {
         b.iter(|| unsafe {
@@ -57,7 +79,17 @@ fn bench(c: &mut Criterion) {
     });
     unsafe { fmi2FreeInstance(me) };
     let path = CString::new(format!("{}/", dir.display())).unwrap();
-    let me3 = unsafe { fmi3::fmi3InstantiateModelExchange(c"bench3".as_ptr(), guid.as_ptr(), path.as_ptr(), false, false, null_mut(), None) };
+    let me3 = unsafe {
+        fmi3::fmi3InstantiateModelExchange(
+            c"bench3".as_ptr(),
+            guid.as_ptr(),
+            path.as_ptr(),
+            false,
+            false,
+            null_mut(),
+            None,
+        )
+    };
     assert!(!me3.is_null());
     unsafe {
         assert_eq!(fmi3::fmi3EnterInitializationMode(me3, false, 0.0, 0.0, false, 0.0), fmi3::fmi3OK);

@@ -69,7 +69,9 @@ fn bench_scene(c: &mut Criterion, label: &str, scene: &Scene, dir: &Path) {
     kkt.view_mut((0, 0), (nv, nv)).copy_from(&d.mass);
     kkt.view_mut((0, nv), (nv, nc)).copy_from(&ev.jac.transpose());
     kkt.view_mut((nv, 0), (nc, nv)).copy_from(&ev.jac);
-    c.bench_function(&format!("{label}: dense LU of the {}×{} iteration matrix", nv + nc, nv + nc), |b| b.iter(|| kkt.clone().lu()));
+    c.bench_function(&format!("{label}: dense LU of the {}×{} iteration matrix", nv + nc, nv + nc), |b| {
+        b.iter(|| kkt.clone().lu())
+    });
     let lu = kkt.clone().lu();
     let rhs = DVector::from_element(nv + nc, 1.0);
     c.bench_function(&format!("{label}: solve with the dense LU"), |b| b.iter(|| lu.solve(&rhs)));

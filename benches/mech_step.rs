@@ -27,7 +27,9 @@ fn benches(c: &mut Criterion) {
     bench_rod(c, "rigid slider-crank, 100 steps/rev, reuse", || Box::new(rigid_rod()), h_rigid, reuse.clone());
     bench_rod(c, "rigid slider-crank, 100 steps/rev, rebuild", || Box::new(rigid_rod()), h_rigid, every.clone());
     // Modal rod: 14 modes from 1 to 40 kHz, h = 1e-4 s (Exudyn's step): ω h up to 25.
-    let modal = || -> Box<dyn Body> { Box::new(ModalRod::new((0..14).map(|k| 2.0 * PI * 1000.0 * (1.0 + 3.0 * k as f64)).collect())) };
+    let modal = || -> Box<dyn Body> {
+        Box::new(ModalRod::new((0..14).map(|k| 2.0 * PI * 1000.0 * (1.0 + 3.0 * k as f64)).collect()))
+    };
     bench_rod(c, "14-mode modal rod slider-crank, h = 1e-4, reuse", modal, 1e-4, reuse);
     bench_rod(c, "14-mode modal rod slider-crank, h = 1e-4, rebuild", modal, 1e-4, every);
 }

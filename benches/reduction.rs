@@ -40,9 +40,8 @@ fn round_bar_100k(c: &mut Criterion) {
     let scene = scene_file("round_bar_100k.toml");
     let mut group = c.benchmark_group("reduce_100k");
     group.sample_size(10).warm_up_time(Duration::from_millis(1)).measurement_time(Duration::from_secs(1));
-    group.bench_function("round_bar_100k", |b| {
-        b.iter(|| reduce(&scene, Path::new("."), &mut |_| {}).expect("reduces"))
-    });
+    group
+        .bench_function("round_bar_100k", |b| b.iter(|| reduce(&scene, Path::new("."), &mut |_| {}).expect("reduces")));
     group.finish();
 }
 

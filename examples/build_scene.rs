@@ -24,19 +24,21 @@ fn main() {
             },
             material: Material::steel(),
             interfaces: vec![interface("end0"), interface("end1")],
-            patches: vec![PatchSpec {
-                name: "hot_band".into(),
-                faces: FaceSelection {
-                    set: "lateral".into(),
-                    within: Some(BoxRegion { min: [0.12, -1.0, -1.0], max: [0.18, 1.0, 1.0] }),
+            patches: vec![
+                PatchSpec {
+                    name: "hot_band".into(),
+                    faces: FaceSelection {
+                        set: "lateral".into(),
+                        within: Some(BoxRegion { min: [0.12, -1.0, -1.0], max: [0.18, 1.0, 1.0] }),
+                    },
+                    load: PatchLoad::Temperature {
+                        temperature: Signal::Table { time: vec![0.0, 0.1], value: vec![293.15, 693.15] },
+                    },
+                    nodal: false,
                 },
-                load: PatchLoad::Temperature {
-                    temperature: Signal::Table { time: vec![0.0, 0.1], value: vec![293.15, 693.15] },
-                },
-                nodal: false,
-            },
-            air("air_left", 0.0, 0.12),
-            air("air_right", 0.18, 0.30)],
+                air("air_left", 0.0, 0.12),
+                air("air_right", 0.18, 0.30),
+            ],
             frame: FrameSpec::Chord,
             rigid: false,
         },

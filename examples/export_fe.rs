@@ -52,7 +52,9 @@ fn run(scene_path: &Path, out: &Path) -> Result<(), String> {
         let nodes = fe::face_nodes(&faces);
         let master = match spec.master {
             Some(m) => Vector3::from(m),
-            None => nodes.iter().map(|&a| Vector3::from(mesh.nodes[a])).sum::<Vector3<f64>>() / nodes.len().max(1) as f64,
+            None => {
+                nodes.iter().map(|&a| Vector3::from(mesh.nodes[a])).sum::<Vector3<f64>>() / nodes.len().max(1) as f64
+            }
         };
         interfaces.push((spec.name.clone(), nodes, master));
     }
@@ -92,7 +94,8 @@ fn run(scene_path: &Path, out: &Path) -> Result<(), String> {
 
     let coords: Vec<f64> = nodes.iter().flat_map(|x| [x.x, x.y, x.z]).collect();
     write_f64(&out.join("nodes.f64"), &coords)?;
-    let (n_mass, n_stiff) = (write_sparse(out, "mass", &model.mass)?, write_sparse(out, "stiffness", &model.stiffness)?);
+    let (n_mass, n_stiff) =
+        (write_sparse(out, "mass", &model.mass)?, write_sparse(out, "stiffness", &model.stiffness)?);
     let total_mass: f64 = triplets(&model.mass).iter().map(|t| t.2).sum();
 
     let info = json!({

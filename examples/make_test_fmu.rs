@@ -34,16 +34,20 @@ fn main() {
     let library = match positional.get(1).cloned().or_else(find_library) {
         Some(l) => l,
         None => {
-            eprintln!("make_test_fmu: libthermoflex.so not found next to the executable; pass it as the second argument");
+            eprintln!(
+                "make_test_fmu: libthermoflex.so not found next to the executable; pass it as the second argument"
+            );
             std::process::exit(2);
         }
     };
     let run = || -> Result<(), String> {
         let scene = thermoflex::scene::default_scene();
-        let (body, _) = thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).map_err(|e| e.to_string())?;
+        let (body, _) =
+            thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).map_err(|e| e.to_string())?;
         thermoflex::fmi::package_body(&body, &library, &scene.name, out, FmiVersion::V2).map_err(|e| e.to_string())?;
         if let Some(out3) = &fmi3 {
-            thermoflex::fmi::package_body(&body, &library, &scene.name, out3, FmiVersion::V3).map_err(|e| e.to_string())?;
+            thermoflex::fmi::package_body(&body, &library, &scene.name, out3, FmiVersion::V3)
+                .map_err(|e| e.to_string())?;
         }
         if let Some(dir) = &unpack {
             let f = std::fs::File::open(out).map_err(|e| format!("{}: {e}", out.display()))?;

@@ -28,8 +28,16 @@ fn run(scene_path: &str, end: &str, out: &str, fmu: Option<&String>) -> Result<(
     let base = path.parent().unwrap_or(std::path::Path::new("."));
     let (rb, _) = thermoflex::reduction::reduce(&scene, base, &mut |_| {}).map_err(|e| e.to_string())?;
     if let Some(fmu) = fmu {
-        let lib = thermoflex::fmi::package::find_library().ok_or("libthermoflex.so not found next to the example (cargo build)")?;
-        thermoflex::fmi::package_body(&rb, &lib, &scene.name, std::path::Path::new(fmu), thermoflex::fmi::FmiVersion::V2).map_err(|e| e.to_string())?;
+        let lib = thermoflex::fmi::package::find_library()
+            .ok_or("libthermoflex.so not found next to the example (cargo build)")?;
+        thermoflex::fmi::package_body(
+            &rb,
+            &lib,
+            &scene.name,
+            std::path::Path::new(fmu),
+            thermoflex::fmi::FmiVersion::V2,
+        )
+        .map_err(|e| e.to_string())?;
     }
     let model = monolithic::build(&scene, &rb).map_err(|e| e.to_string())?;
     let t0 = std::time::Instant::now();

@@ -23,13 +23,13 @@
 //!
 //! See `docs/theory.md` for the equations, with the same symbols as the code.
 
-pub mod scene;
-pub mod fe;
-pub mod reduction;
 pub mod body;
-pub mod mechanism;
-pub mod solver;
+pub mod fe;
 pub mod fmi;
-pub mod output;
-pub mod study;
 mod kernels;
+pub mod mechanism;
+pub mod output;
+pub mod reduction;
+pub mod scene;
+pub mod solver;
+pub mod study;

@@ -68,9 +68,13 @@ impl Nodal<'_> {
         let n = 6 + self.n_f;
         let e = |i: usize| DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
         let diag: Vec<f64> = (0..n).map(|i| self.kinetic(q, &e(i))).collect();
-        DMatrix::from_fn(n, n, |i, j| {
-            if i == j { 2.0 * diag[i] } else { self.kinetic(q, &(e(i) + e(j))) - diag[i] - diag[j] }
-        })
+        DMatrix::from_fn(
+            n,
+            n,
+            |i, j| {
+                if i == j { 2.0 * diag[i] } else { self.kinetic(q, &(e(i) + e(j))) - diag[i] - diag[j] }
+            },
+        )
     }
 
     /// The configuration moved by ε along the velocity v (v held fixed): R does not
@@ -155,11 +159,7 @@ fn check_lagrange(spec: Spec, n_states: usize) {
     let mut rng = Rng::new(spec.seed + 100);
     for _ in 0..n_states {
         let st = State::random(&mut rng, body.n_f(), spec.n_t);
-        let q = Q {
-            rot: st.rot,
-            p_f: DVector::from_column_slice(&st.p_f),
-            p_t: DVector::from_column_slice(&st.p_t),
-        };
+        let q = Q { rot: st.rot, p_f: DVector::from_column_slice(&st.p_f), p_t: DVector::from_column_slice(&st.p_t) };
         let c = st.config();
         let v = DVector::from_iterator(
             6 + body.n_f(),

@@ -125,7 +125,15 @@ fn constant_forces_and_gravity_change_linear_momentum_as_newton_says() {
     let p_t0 = fb.thermal().p_t(z.as_slice(), &u.thermal).unwrap();
     let p_t0 = p_t0.as_slice();
     let x0 = fb
-        .initial_state(Vector3::zeros(), UnitQuaternion::identity(), &vec![0.0; n_f], Vector3::zeros(), Vector3::new(1.0, 2.0, 0.5), &vec![0.0; n_f], p_t0)
+        .initial_state(
+            Vector3::zeros(),
+            UnitQuaternion::identity(),
+            &vec![0.0; n_f],
+            Vector3::zeros(),
+            Vector3::new(1.0, 2.0, 0.5),
+            &vec![0.0; n_f],
+            p_t0,
+        )
         .expect("state");
     let momentum = |x: &DVector<f64>| {
         let p_t = fb.p_t(x.as_slice(), &u.thermal).unwrap();

@@ -24,7 +24,9 @@ impl Curve {
         State {
             r: self.st.r + eps * self.st.r_dot + 0.5 * eps * eps * v3(0),
             rot: self.st.rot * UnitQuaternion::from_scaled_axis(eps * self.st.omega + 0.5 * eps * eps * v3(3)),
-            p_f: (0..n_f).map(|k| self.st.p_f[k] + eps * self.st.p_f_dot[k] + 0.5 * eps * eps * self.acc[6 + k]).collect(),
+            p_f: (0..n_f)
+                .map(|k| self.st.p_f[k] + eps * self.st.p_f_dot[k] + 0.5 * eps * eps * self.acc[6 + k])
+                .collect(),
             p_t: self.st.p_t.clone(),
             r_dot: self.st.r_dot,
             omega: self.st.omega,
@@ -93,10 +95,17 @@ fn marker_kinematics_match_finite_differences() {
             // The bias terms are not negligible in this test (large-rotation trial).
             if trial == 0 {
                 assert!(m0.accel_bias.norm() > 0.05 * acc.norm(), "{} vs {}", m0.accel_bias.norm(), acc.norm());
-                assert!(m0.ang_accel_bias.norm() > 0.05 * alpha.norm(), "{} vs {}", m0.ang_accel_bias.norm(), alpha.norm());
+                assert!(
+                    m0.ang_accel_bias.norm() > 0.05 * alpha.norm(),
+                    "{} vs {}",
+                    m0.ang_accel_bias.norm(),
+                    alpha.norm()
+                );
             }
             if trial == 0 {
-                eprintln!("marker {k}: velocity {ev:.1e}, ang. velocity {ew:.1e}, accel {ea:.1e}, ang. accel {eal:.1e}");
+                eprintln!(
+                    "marker {k}: velocity {ev:.1e}, ang. velocity {ew:.1e}, accel {ea:.1e}, ang. accel {eal:.1e}"
+                );
             }
         }
         // Jacobian columns one by one: unit velocity, no acceleration.
@@ -109,7 +118,11 @@ fn marker_kinematics_match_finite_differences() {
             let c = Curve { st, acc: DVector::zeros(6 + n_f) };
             for k in 0..body.n_markers() {
                 let h = 1e-5;
-                let (mp, mm, m0) = (body.marker(k, &c.at(h).config()), body.marker(k, &c.at(-h).config()), body.marker(k, &c.at(0.0).config()));
+                let (mp, mm, m0) = (
+                    body.marker(k, &c.at(h).config()),
+                    body.marker(k, &c.at(-h).config()),
+                    body.marker(k, &c.at(0.0).config()),
+                );
                 let jv = (mp.position - mm.position) / (2.0 * h);
                 let jw = log(&(mp.rotation * mm.rotation.transpose())) / (2.0 * h);
                 let scale = max_abs(&m0.jac_v).max(max_abs(&m0.jac_w));

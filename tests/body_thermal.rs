@@ -15,9 +15,27 @@ fn small_system() -> ReducedBody {
     rb.c_tt = DMatrix::from_row_slice(3, 3, &[2.0, 0.3, 0.4, 0.3, 1.5, 0.2, 0.4, 0.2, 1.0]);
     rb.k_tt = DMatrix::from_row_slice(3, 3, &[3.0, -1.0, -0.5, -1.0, 2.0, -0.3, -0.5, -0.3, 1.5]);
     rb.patches = vec![
-        PatchRows { name: "hot".into(), kind: PatchKind::Temperature, coordinates: vec![2], load: DVector::zeros(3), area: 1.0 },
-        PatchRows { name: "flux".into(), kind: PatchKind::HeatFlux, coordinates: vec![], load: DVector::from_vec(vec![1e-3, 5e-4, 2e-4]), area: 1.0 },
-        PatchRows { name: "air".into(), kind: PatchKind::Convection, coordinates: vec![], load: DVector::from_vec(vec![0.3, 0.1, 0.7]), area: 1.0 },
+        PatchRows {
+            name: "hot".into(),
+            kind: PatchKind::Temperature,
+            coordinates: vec![2],
+            load: DVector::zeros(3),
+            area: 1.0,
+        },
+        PatchRows {
+            name: "flux".into(),
+            kind: PatchKind::HeatFlux,
+            coordinates: vec![],
+            load: DVector::from_vec(vec![1e-3, 5e-4, 2e-4]),
+            area: 1.0,
+        },
+        PatchRows {
+            name: "air".into(),
+            kind: PatchKind::Convection,
+            coordinates: vec![],
+            load: DVector::from_vec(vec![0.3, 0.1, 0.7]),
+            area: 1.0,
+        },
     ];
     rb
 }
@@ -37,7 +55,8 @@ fn z_form_matches_original_form_with_analytic_input_rate() {
     assert_eq!(th.n_states(), 2);
     // Inputs: prescribed patch ramped at 50 K/s from 10 K, constant flux and ambient rise.
     let ramp = |t: f64| 10.0 + 50.0 * t;
-    let inputs = |t: f64| ThermalInputs { patch_temperature_rise: vec![ramp(t)], flux: vec![2e4], ambient_rise: vec![15.0] };
+    let inputs =
+        |t: f64| ThermalInputs { patch_temperature_rise: vec![ramp(t)], flux: vec![2e4], ambient_rise: vec![15.0] };
     let (c, k) = (&rb.c_tt, &rb.k_tt);
     let q = |u: &ThermalInputs| &rb.patches[1].load * u.flux[0] + &rb.patches[2].load * u.ambient_rise[0];
     // Original form, state rows: C_ss ṗ_s = Q_s − K_ss p_s − K_sc p_c − C_sc ṗ_c, ṗ_c = 50.
@@ -46,7 +65,10 @@ fn z_form_matches_original_form_with_analytic_input_rate() {
     let original = |t: f64, ps: &DVector<f64>| {
         let u = inputs(t);
         let pc = ramp(t);
-        let rhs = q(&u).rows(0, 2) - k.view((0, 0), (2, 2)) * ps - k.view((0, 2), (2, 1)) * pc - c.view((0, 2), (2, 1)) * 50.0;
+        let rhs = q(&u).rows(0, 2)
+            - k.view((0, 0), (2, 2)) * ps
+            - k.view((0, 2), (2, 1)) * pc
+            - c.view((0, 2), (2, 1)) * 50.0;
         &c_ss_inv * rhs
     };
     let p_t0 = [1.0, -2.0, ramp(0.0)];
@@ -130,5 +152,8 @@ fn heat_conduction_off_has_no_states_and_bad_inputs_are_errors() {
     rb2.patches.remove(0);
     rb2.k_tt = DMatrix::from_fn(3, 3, |i, j| if i == j { 2.0 } else { -1.0 });
     let th2 = ThermalModel::new(&rb2).unwrap();
-    assert!(th2.steady_state(&ThermalInputs { patch_temperature_rise: vec![], flux: vec![1.0], ambient_rise: vec![0.0] }).is_err());
+    assert!(
+        th2.steady_state(&ThermalInputs { patch_temperature_rise: vec![], flux: vec![1.0], ambient_rise: vec![0.0] })
+            .is_err()
+    );
 }

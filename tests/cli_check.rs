@@ -25,7 +25,8 @@ fn external_loop_agrees_with_monolithic_and_can_fail() {
     let (code, text) = check(&["--end-time", "0.02", "--out", &d]);
     assert_eq!(code, 0, "check should pass:\n{text}");
     let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("check.json")).expect("check.json")).expect("valid JSON");
+        serde_json::from_str(&std::fs::read_to_string(dir.join("check.json")).expect("check.json"))
+            .expect("valid JSON");
     assert_eq!(json["agree"], true);
     let q = json["quantities"].as_array().expect("quantities");
     let names: Vec<&str> = q.iter().filter_map(|e| e["quantity"].as_str()).collect();
@@ -81,9 +82,18 @@ fn host_drives_the_rod_fmu() {
     for i in 0..3 {
         assert!((dx[idx(&format!("R[{}]", i + 1))] - v0[i]).abs() < 1e-12, "{dx:?}");
     }
-    let rest: f64 = dx.iter().enumerate().filter(|(j, _)| !(0..3).any(|i| *j == idx(&format!("R[{}]", i + 1)))).map(|(_, d)| d.abs()).fold(0.0, f64::max);
+    let rest: f64 = dx
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| !(0..3).any(|i| *j == idx(&format!("R[{}]", i + 1))))
+        .map(|(_, d)| d.abs())
+        .fold(0.0, f64::max);
     assert!(rest < 1e-9, "derivatives other than Ṙ should vanish, max {rest}");
-    let pos = [me.vr("marker[1].position[1]").unwrap(), me.vr("marker[1].position[2]").unwrap(), me.vr("marker[1].position[3]").unwrap()];
+    let pos = [
+        me.vr("marker[1].position[1]").unwrap(),
+        me.vr("marker[1].position[2]").unwrap(),
+        me.vr("marker[1].position[3]").unwrap(),
+    ];
     let mut p0 = [0.0; 3];
     me.get_reals(&pos, &mut p0).unwrap();
     let h = 1e-3;

@@ -15,7 +15,13 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// Run `thermoflex fmu` with `args`, return the archive's entry names and its model description.
 fn fmu(out: &Path, args: &[&str]) -> (Vec<String>, String) {
-    let run = Command::new(env!("CARGO_BIN_EXE_thermoflex")).arg("fmu").args(args).arg("-o").arg(out).output().expect("run thermoflex");
+    let run = Command::new(env!("CARGO_BIN_EXE_thermoflex"))
+        .arg("fmu")
+        .args(args)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .expect("run thermoflex");
     assert!(run.status.success(), "fmu failed: {}", String::from_utf8_lossy(&run.stderr));
     let mut zip = zip::ZipArchive::new(std::fs::File::open(out).expect("the FMU")).expect("a zip archive");
     let names: Vec<String> = zip.file_names().map(str::to_string).collect();

@@ -27,7 +27,16 @@ fn default_scene_writes_history_vtk_plots_contours_and_summary() {
     let run = simulate(&["--end-time", "0.045"], &out);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let h = read_history(&out.join("history.csv")).unwrap();
-    for col in ["time", "crank_angle", "slider_position", "rod_midspan_deflection_y", "rod_midspan_deflection_z", "rod_elongation", "rod_T_max", "rod_T_mean"] {
+    for col in [
+        "time",
+        "crank_angle",
+        "slider_position",
+        "rod_midspan_deflection_y",
+        "rod_midspan_deflection_z",
+        "rod_elongation",
+        "rod_T_max",
+        "rod_T_mean",
+    ] {
         assert!(h.column(col).is_some(), "column {col}");
     }
     let t = h.column("time").unwrap();
@@ -47,7 +56,8 @@ fn default_scene_writes_history_vtk_plots_contours_and_summary() {
         let rigid = (l * l - e * e - r * r + 2.0 * e * r * phi.sin()).sqrt();
         assert!((xs - rigid).abs() < 1e-3, "x_s {xs} vs rigid {rigid} at φ = {phi}");
     }
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["completed"], true);
     assert_eq!(summary["steps"], 450);
     assert!(summary["newton"]["iterations"].as_u64().unwrap() >= 450);
@@ -56,7 +66,13 @@ fn default_scene_writes_history_vtk_plots_contours_and_summary() {
     let grid = thermoflex::output::vtk::read_vtu(&out.join(&frames.last().unwrap().file)).unwrap();
     assert_eq!(grid.points.len(), 1905);
     assert!(grid.field("temperature").is_some() && grid.field("displacement").is_some());
-    for png in ["slider_position.png", "rod_deflection.png", "rod_elongation.png", "rod_temperatures.png", "rod_temperature.png"] {
+    for png in [
+        "slider_position.png",
+        "rod_deflection.png",
+        "rod_elongation.png",
+        "rod_temperatures.png",
+        "rod_temperature.png",
+    ] {
         let bytes = std::fs::read(out.join(png)).unwrap_or_else(|_| panic!("{png} written"));
         assert_eq!(&bytes[1..4], b"PNG", "{png}");
     }
@@ -90,7 +106,8 @@ fn a_failing_run_reports_the_time_and_keeps_its_output() {
     assert!(err.contains("history.csv"), "{err}");
     let h = read_history(&out.join("history.csv")).unwrap();
     assert!(!h.column("time").unwrap().is_empty());
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["completed"], false);
     assert!(summary["error"].as_str().unwrap().len() > 10);
 }

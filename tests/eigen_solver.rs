@@ -105,7 +105,8 @@ fn degenerate_2d_laplacian_matches_dense_reference_and_closed_form() {
     let l = md.clone().cholesky().unwrap().l();
     let li = l.clone().try_inverse().unwrap();
     let c = &li * &kd * li.transpose();
-    let mut reference: Vec<f64> = nalgebra::SymmetricEigen::new((&c + c.transpose()) * 0.5).eigenvalues.iter().copied().collect();
+    let mut reference: Vec<f64> =
+        nalgebra::SymmetricEigen::new((&c + c.transpose()) * 0.5).eigenvalues.iter().copied().collect();
     reference.sort_by(f64::total_cmp);
     let vs_dense = worst_value_error(&e.values, &reference[..count], 0.0);
     let vs_exact = worst_value_error(&e.values, &exact, 0.0);

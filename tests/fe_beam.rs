@@ -102,8 +102,11 @@ fn modes(mesh: &Mesh, clamped: bool, count: usize) -> Modes {
 }
 
 fn box_bar(kind: ElementKind, divisions: [usize; 3]) -> Mesh {
-    build_mesh(&MeshSource::BoxBar { length: L, width: H, height: H, divisions, element: kind }, std::path::Path::new("."))
-        .expect("valid bar")
+    build_mesh(
+        &MeshSource::BoxBar { length: L, width: H, height: H, divisions, element: kind },
+        std::path::Path::new("."),
+    )
+    .expect("valid bar")
 }
 
 /// Timoshenko-corrected bending frequency of mode with βL = `bl`, r² = I/A, shear factor κ.
@@ -152,7 +155,11 @@ fn check_bar(mesh: &Mesh, tol: f64, what: &str) -> [f64; 6] {
             errs[3 * c + n] = e;
             assert!(e.abs() < tol, "{what} clamped={clamped}: bending mode {} error {:.3} %", n + 1, 100.0 * e);
         }
-        let ax = if clamped { std::f64::consts::PI * rod_speed() / (2.0 * L) } else { std::f64::consts::PI * rod_speed() / L };
+        let ax = if clamped {
+            std::f64::consts::PI * rod_speed() / (2.0 * L)
+        } else {
+            std::f64::consts::PI * rod_speed() / L
+        };
         let e = rel(md.axial[0], ax);
         errs[3 * c + 2] = e;
         assert!(e.abs() < tol, "{what} clamped={clamped}: axial error {:.3} %", 100.0 * e);
@@ -212,7 +219,13 @@ fn linear_elements_converge_from_above() {
 fn round_bar_bending_axial_torsion() {
     let r = 0.01;
     let mesh = build_mesh(
-        &MeshSource::RoundBar { length: L, radius: r, axial_divisions: 8, section_divisions: 1, element: ElementKind::Hex20 },
+        &MeshSource::RoundBar {
+            length: L,
+            radius: r,
+            axial_divisions: 8,
+            section_divisions: 1,
+            element: ElementKind::Hex20,
+        },
         std::path::Path::new("."),
     )
     .expect("valid bar");

@@ -6,8 +6,11 @@ use thermoflex::fe::{Element, FeError, Mesh, assemble, build_mesh, select_faces}
 use thermoflex::scene::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
 
 fn cube(kind: ElementKind) -> Mesh {
-    build_mesh(&MeshSource::BoxBar { length: 1.0, width: 1.0, height: 1.0, divisions: [1, 1, 1], element: kind }, std::path::Path::new("."))
-        .expect("valid cube")
+    build_mesh(
+        &MeshSource::BoxBar { length: 1.0, width: 1.0, height: 1.0, divisions: [1, 1, 1], element: kind },
+        std::path::Path::new("."),
+    )
+    .expect("valid cube")
 }
 
 fn element_error(r: Result<thermoflex::fe::FeModel, FeError>) -> (usize, String) {
@@ -125,10 +128,19 @@ fn bad_generator_parameters() {
     ));
     assert!(msg.contains("divisions along y"), "{msg}");
     let msg = mesh_message(build_mesh(
-        &MeshSource::RoundBar { length: 1.0, radius: 0.0, axial_divisions: 3, section_divisions: 1, element: ElementKind::Hex8 },
+        &MeshSource::RoundBar {
+            length: 1.0,
+            radius: 0.0,
+            axial_divisions: 3,
+            section_divisions: 1,
+            element: ElementKind::Hex8,
+        },
         std::path::Path::new("."),
     ));
     assert!(msg.contains("round bar radius = 0"), "{msg}");
-    let msg = mesh_message(build_mesh(&MeshSource::Gmsh { path: "no/such.msh".into() }, std::path::Path::new("/nonexistent")));
+    let msg = mesh_message(build_mesh(
+        &MeshSource::Gmsh { path: "no/such.msh".into() },
+        std::path::Path::new("/nonexistent"),
+    ));
     assert!(msg.contains("/nonexistent/no/such.msh"), "{msg}");
 }

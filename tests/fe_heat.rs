@@ -9,8 +9,11 @@ use thermoflex::fe::{Mesh, assemble, build_mesh, convection, face_area, face_nod
 use thermoflex::scene::{ElementKind, FaceSelection, MeshSource};
 
 fn bar(kind: ElementKind, length: f64, divisions: [usize; 3]) -> Mesh {
-    build_mesh(&MeshSource::BoxBar { length, width: 0.01, height: 0.01, divisions, element: kind }, std::path::Path::new("."))
-        .expect("valid bar")
+    build_mesh(
+        &MeshSource::BoxBar { length, width: 0.01, height: 0.01, divisions, element: kind },
+        std::path::Path::new("."),
+    )
+    .expect("valid bar")
 }
 
 fn set_nodes(mesh: &Mesh, set: &str) -> Vec<usize> {
@@ -57,7 +60,8 @@ fn transient_conduction_matches_fourier_series() {
         let kff = sub(&k, &free, &free);
         let rhs: Vec<f64> = dense_matvec(&sub(&k, &free, &fixed), &vals).iter().map(|v| -v).collect();
         let steady = solve_spd(&kff, &rhs);
-        let lin_err = free.iter().zip(&steady).map(|(&a, s)| (s - (1.0 - mesh.nodes[a][0] / length)).abs()).fold(0.0, f64::max);
+        let lin_err =
+            free.iter().zip(&steady).map(|(&a, s)| (s - (1.0 - mesh.nodes[a][0] / length)).abs()).fold(0.0, f64::max);
         assert!(lin_err < 1e-10, "steady linear profile error {lin_err:e}");
         let (lam, x) = gen_eig(&kff, &sub(&c, &free, &free));
         // e = ϑ_f − ϑ_steady, e(0) = −ϑ_steady; modal amplitudes Xᵀ C e(0).
@@ -67,7 +71,10 @@ fn transient_conduction_matches_fourier_series() {
         let mut worst: f64 = 0.0;
         for tau in [0.01, 0.05, 0.2] {
             let t = tau * length * length / kappa;
-            let decay = nalgebra::DVector::from_iterator(lam.len(), lam.iter().zip(amp.iter()).map(|(l, a)| a * (-l * t).exp()));
+            let decay = nalgebra::DVector::from_iterator(
+                lam.len(),
+                lam.iter().zip(amp.iter()).map(|(l, a)| a * (-l * t).exp()),
+            );
             let e = &x * decay;
             for (r, &a) in free.iter().enumerate() {
                 let xa = mesh.nodes[a][0] / length;
@@ -133,12 +140,29 @@ fn convecting_fin_matches_closed_form() {
 fn free_uniform_heating_expands_without_stress() {
     let mat = steel();
     let theta = 100.0;
-    let round = MeshSource::RoundBar { length: 0.2, radius: 0.02, axial_divisions: 4, section_divisions: 1, element: ElementKind::Hex20 };
-    let mut meshes: Vec<(String, Mesh, [[f64; 3]; 3])> = [ElementKind::Hex8, ElementKind::Hex20, ElementKind::Tet4, ElementKind::Tet10]
-        .into_iter()
-        .map(|k| (format!("{k:?} box"), bar(k, 0.1, [4, 2, 2]), [[0.0, -0.005, -0.005], [0.1, -0.005, -0.005], [0.0, 0.005, -0.005]]))
-        .collect();
-    meshes.push(("Hex20 round".into(), build_mesh(&round, std::path::Path::new(".")).expect("round bar"), [[0.0; 3], [0.2, 0.0, 0.0], [0.0, 0.01, 0.0]]));
+    let round = MeshSource::RoundBar {
+        length: 0.2,
+        radius: 0.02,
+        axial_divisions: 4,
+        section_divisions: 1,
+        element: ElementKind::Hex20,
+    };
+    let mut meshes: Vec<(String, Mesh, [[f64; 3]; 3])> =
+        [ElementKind::Hex8, ElementKind::Hex20, ElementKind::Tet4, ElementKind::Tet10]
+            .into_iter()
+            .map(|k| {
+                (
+                    format!("{k:?} box"),
+                    bar(k, 0.1, [4, 2, 2]),
+                    [[0.0, -0.005, -0.005], [0.1, -0.005, -0.005], [0.0, 0.005, -0.005]],
+                )
+            })
+            .collect();
+    meshes.push((
+        "Hex20 round".into(),
+        build_mesh(&round, std::path::Path::new(".")).expect("round bar"),
+        [[0.0; 3], [0.2, 0.0, 0.0], [0.0, 0.01, 0.0]],
+    ));
     for (what, mesh, pts) in meshes {
         let fe = assemble(&mesh, &mat).expect("valid model");
         let find = |p: [f64; 3]| {
@@ -159,7 +183,9 @@ fn free_uniform_heating_expands_without_stress() {
         }
         let xa = mesh.nodes[na];
         let scale = mat.expansion * theta * 0.2;
-        let field_err = (0..n3).map(|d| (u[d] - mat.expansion * theta * (mesh.nodes[d / 3][d % 3] - xa[d % 3])).abs()).fold(0.0, f64::max);
+        let field_err = (0..n3)
+            .map(|d| (u[d] - mat.expansion * theta * (mesh.nodes[d / 3][d % 3] - xa[d % 3])).abs())
+            .fold(0.0, f64::max);
         assert!(field_err < 1e-9 * scale, "{what}: displacement error {field_err:e}");
         let dl = u[3 * nb] - u[3 * na];
         let len = mesh.nodes[nb][0] - xa[0];

@@ -3,7 +3,8 @@
 
 use thermoflex::fe::shape::face_corner_count;
 use thermoflex::fe::{
-    Element, Mesh, boundary_faces, build_mesh, element_components, face_area, face_centroid, face_nodes, select_faces, vtk_cell,
+    Element, Mesh, boundary_faces, build_mesh, element_components, face_area, face_centroid, face_nodes, select_faces,
+    vtk_cell,
 };
 use thermoflex::scene::{BoxRegion, ElementKind, FaceSelection, MeshSource};
 
@@ -27,7 +28,13 @@ fn all(set: &str) -> FaceSelection {
 #[test]
 fn round_bar_counts() {
     let mesh = build_mesh(
-        &MeshSource::RoundBar { length: 0.3, radius: 0.01, axial_divisions: 30, section_divisions: 1, element: ElementKind::Hex20 },
+        &MeshSource::RoundBar {
+            length: 0.3,
+            radius: 0.01,
+            axial_divisions: 30,
+            section_divisions: 1,
+            element: ElementKind::Hex20,
+        },
         std::path::Path::new("."),
     )
     .expect("valid");
@@ -101,7 +108,10 @@ fn face_sets_are_outward_and_closed() {
                 match name.as_str() {
                     "end0" => assert!(va[0] < 0.0 && c[0].abs() < 1e-12),
                     "end1" => assert!(va[0] > 0.0 && (c[0] - 2.0).abs() < 1e-12),
-                    _ => assert!(va[1] * c[1] + va[2] * c[2] > 0.0 && va[0].abs() < 1e-14, "{kind:?}: lateral face inward"),
+                    _ => assert!(
+                        va[1] * c[1] + va[2] * c[2] > 0.0 && va[0].abs() < 1e-14,
+                        "{kind:?}: lateral face inward"
+                    ),
                 }
             }
         }
@@ -115,7 +125,10 @@ fn face_sets_are_outward_and_closed() {
 fn select_within_a_box() {
     let mesh = round(ElementKind::Hex20, 1);
     // The lateral faces of the first axial layer (x ∈ [0, 0.04]).
-    let sel = FaceSelection { set: "lateral".into(), within: Some(BoxRegion { min: [-1.0, -1.0, -1.0], max: [0.04, 1.0, 1.0] }) };
+    let sel = FaceSelection {
+        set: "lateral".into(),
+        within: Some(BoxRegion { min: [-1.0, -1.0, -1.0], max: [0.04, 1.0, 1.0] }),
+    };
     let faces = select_faces(&mesh, &sel).expect("some faces");
     assert_eq!(faces.len(), 8);
     let nodes = face_nodes(&faces);

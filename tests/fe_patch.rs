@@ -16,13 +16,19 @@ const W: f64 = 0.2;
 const H: f64 = 0.1;
 
 fn box_mesh(kind: ElementKind, divisions: [usize; 3]) -> Mesh {
-    build_mesh(&MeshSource::BoxBar { length: L, width: W, height: H, divisions, element: kind }, std::path::Path::new("."))
-        .expect("valid box bar")
+    build_mesh(
+        &MeshSource::BoxBar { length: L, width: W, height: H, divisions, element: kind },
+        std::path::Path::new("."),
+    )
+    .expect("valid box bar")
 }
 
 fn on_boundary(p: &[f64; 3]) -> bool {
     let eps = 1e-12;
-    p[0].abs() < eps || (p[0] - L).abs() < eps || (p[1].abs() - W / 2.0).abs() < eps || (p[2].abs() - H / 2.0).abs() < eps
+    p[0].abs() < eps
+        || (p[0] - L).abs() < eps
+        || (p[1].abs() - W / 2.0).abs() < eps
+        || (p[2].abs() - H / 2.0).abs() < eps
 }
 
 /// A 3×3×3 box with every interior corner node moved by up to 0.2 of the element size in
@@ -138,7 +144,9 @@ fn rigid_motion_gives_zero_force() {
         let u: Vec<f64> = mesh
             .nodes
             .iter()
-            .flat_map(|x| [t[0] + w[1] * x[2] - w[2] * x[1], t[1] + w[2] * x[0] - w[0] * x[2], t[2] + w[0] * x[1] - w[1] * x[0]])
+            .flat_map(|x| {
+                [t[0] + w[1] * x[2] - w[2] * x[1], t[1] + w[2] * x[0] - w[0] * x[2], t[2] + w[0] * x[1] - w[1] * x[0]]
+            })
             .collect();
         let f = matvec(&fe.stiffness, &u);
         let kmax = max_abs(fe.stiffness.val());
@@ -146,7 +154,9 @@ fn rigid_motion_gives_zero_force() {
         assert!(err < 1e-10, "{kind:?}: rigid-motion force {err:e}");
         // K is symmetric (to round-off of the element sums).
         let d = dense(&fe.stiffness);
-        let asym = (0..d.nrows()).flat_map(|r| (0..r).map(move |c| (r, c))).fold(0.0f64, |a, (r, c)| a.max((d[(r, c)] - d[(c, r)]).abs()));
+        let asym = (0..d.nrows())
+            .flat_map(|r| (0..r).map(move |c| (r, c)))
+            .fold(0.0f64, |a, (r, c)| a.max((d[(r, c)] - d[(c, r)]).abs()));
         assert!(asym < 1e-12 * kmax, "{kind:?}: K asymmetry {asym:e}");
     }
 }

@@ -50,7 +50,15 @@ fn versions_do_not_mix_and_unsupported_instantiations_are_refused() {
     let log = Box::new(Mutex::new(Vec::<String>::new()));
     let env = &*log as *const _ as *mut c_void;
     unsafe {
-        let me = fmi3InstantiateModelExchange(c"me".as_ptr(), r.token.as_ptr(), r.path.as_ptr(), false, false, env, Some(log_message));
+        let me = fmi3InstantiateModelExchange(
+            c"me".as_ptr(),
+            r.token.as_ptr(),
+            r.path.as_ptr(),
+            false,
+            false,
+            env,
+            Some(log_message),
+        );
         assert!(!me.is_null(), "{:?}", log.lock().unwrap());
         // An FMI 2 function on an FMI 3 instance: refused, and the instance is not harmed.
         let mut v = [0.0];
@@ -76,16 +84,49 @@ fn versions_do_not_mix_and_unsupported_instantiations_are_refused() {
         fmi3FreeInstance(me);
 
         // Wrong token, missing resource path, event mode, scheduled execution: null + message.
-        let bad = fmi3InstantiateModelExchange(c"x".as_ptr(), c"{0}".as_ptr(), r.path.as_ptr(), false, false, env, Some(log_message));
+        let bad = fmi3InstantiateModelExchange(
+            c"x".as_ptr(),
+            c"{0}".as_ptr(),
+            r.path.as_ptr(),
+            false,
+            false,
+            env,
+            Some(log_message),
+        );
         assert!(bad.is_null());
         assert!(last(&log).contains("instantiationToken {0} does not match"), "{}", last(&log));
-        let bad = fmi3InstantiateModelExchange(c"x".as_ptr(), r.token.as_ptr(), null(), false, false, env, Some(log_message));
+        let bad =
+            fmi3InstantiateModelExchange(c"x".as_ptr(), r.token.as_ptr(), null(), false, false, env, Some(log_message));
         assert!(bad.is_null());
         assert!(last(&log).contains("resourcePath is a null pointer"), "{}", last(&log));
-        let bad = fmi3InstantiateCoSimulation(c"x".as_ptr(), r.token.as_ptr(), r.path.as_ptr(), false, false, true, false, null(), 0, env, Some(log_message), None);
+        let bad = fmi3InstantiateCoSimulation(
+            c"x".as_ptr(),
+            r.token.as_ptr(),
+            r.path.as_ptr(),
+            false,
+            false,
+            true,
+            false,
+            null(),
+            0,
+            env,
+            Some(log_message),
+            None,
+        );
         assert!(bad.is_null());
         assert!(last(&log).contains("no event mode"), "{}", last(&log));
-        let bad = fmi3InstantiateScheduledExecution(c"x".as_ptr(), r.token.as_ptr(), r.path.as_ptr(), false, false, env, Some(log_message), None, None, None);
+        let bad = fmi3InstantiateScheduledExecution(
+            c"x".as_ptr(),
+            r.token.as_ptr(),
+            r.path.as_ptr(),
+            false,
+            false,
+            env,
+            Some(log_message),
+            None,
+            None,
+            None,
+        );
         assert!(bad.is_null());
         assert!(last(&log).contains("not supported"), "{}", last(&log));
         // A null handle fails quietly.

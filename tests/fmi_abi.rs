@@ -15,7 +15,14 @@ use crate::fmi_common;
 /// Receives the messages. Rust cannot define a C-variadic function, so this takes the one
 /// `%s` argument the FMU always passes explicitly; on the System V x86-64 and AArch64 Linux
 /// ABIs that call is made exactly as a variadic one.
-unsafe extern "C" fn logger(env: *mut c_void, _name: *const c_char, _status: c_int, _cat: *const c_char, _fmt: *const c_char, msg: *const c_char) {
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    _status: c_int,
+    _cat: *const c_char,
+    _fmt: *const c_char,
+    msg: *const c_char,
+) {
     let log = unsafe { &*(env as *const Mutex<Vec<String>>) };
     log.lock().unwrap().push(unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned());
 }
@@ -60,7 +67,9 @@ impl Inst {
             stepFinished: None,
             componentEnvironment: &*log as *const _ as *mut c_void,
         });
-        let c = unsafe { fmi2Instantiate(c"abi".as_ptr(), kind, f.guid.as_ptr(), f.uri.as_ptr(), &*callbacks, fmi2False, fmi2False) };
+        let c = unsafe {
+            fmi2Instantiate(c"abi".as_ptr(), kind, f.guid.as_ptr(), f.uri.as_ptr(), &*callbacks, fmi2False, fmi2False)
+        };
         assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
         Inst { c, log, _callbacks: callbacks }
     }
@@ -95,7 +104,14 @@ fn illegal_call_sequences_are_errors_with_messages() {
     let me = Inst::new(&f, fmi2ModelExchange);
     let cs = Inst::new(&f, fmi2CoSimulation);
     let mut x = vec![0.0; n_states()];
-    let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 0, terminateSimulation: 0, nominalsOfContinuousStatesChanged: 0, valuesOfContinuousStatesChanged: 0, nextEventTimeDefined: 0, nextEventTime: 0.0 };
+    let mut info = fmi2EventInfo {
+        newDiscreteStatesNeeded: 0,
+        terminateSimulation: 0,
+        nominalsOfContinuousStatesChanged: 0,
+        valuesOfContinuousStatesChanged: 0,
+        nextEventTimeDefined: 0,
+        nextEventTime: 0.0,
+    };
     unsafe {
         me.expect_error(fmi2ExitInitializationMode(me.c), "fmi2ExitInitializationMode", "Instantiated");
         me.expect_error(fmi2GetDerivatives(me.c, x.as_mut_ptr(), x.len()), "fmi2GetDerivatives", "Instantiated");
@@ -118,7 +134,11 @@ fn illegal_call_sequences_are_errors_with_messages() {
         cs.init();
         cs.expect_error(fmi2CancelStep(cs.c), "fmi2CancelStep", "no asynchronous step");
         cs.init();
-        cs.expect_error(fmi2SetRealInputDerivatives(cs.c, null(), 0, null(), null()), "fmi2SetRealInputDerivatives", "not supported");
+        cs.expect_error(
+            fmi2SetRealInputDerivatives(cs.c, null(), 0, null(), null()),
+            "fmi2SetRealInputDerivatives",
+            "not supported",
+        );
         // Calls on a null instance fail quietly (there is no logger to call).
         assert_eq!(fmi2GetReal(null_mut(), null(), 0, null_mut()), fmi2Error);
         fmi2FreeInstance(null_mut());
@@ -135,12 +155,24 @@ fn bad_arguments_are_errors() {
         me.init();
         let vr = [9999u32];
         let mut v = [0.0];
-        me.expect_error(fmi2GetReal(me.c, vr.as_ptr(), 1, v.as_mut_ptr()), "fmi2GetReal", "unknown value reference 9999");
+        me.expect_error(
+            fmi2GetReal(me.c, vr.as_ptr(), 1, v.as_mut_ptr()),
+            "fmi2GetReal",
+            "unknown value reference 9999",
+        );
         me.init();
-        me.expect_error(fmi2GetEventIndicators(me.c, v.as_mut_ptr(), 1), "fmi2GetEventIndicators", "no event indicators");
+        me.expect_error(
+            fmi2GetEventIndicators(me.c, v.as_mut_ptr(), 1),
+            "fmi2GetEventIndicators",
+            "no event indicators",
+        );
         me.init();
         let cats = [c"nonsense".as_ptr()];
-        me.expect_error(fmi2SetDebugLogging(me.c, fmi2True, 1, cats.as_ptr()), "fmi2SetDebugLogging", "unknown log category");
+        me.expect_error(
+            fmi2SetDebugLogging(me.c, fmi2True, 1, cats.as_ptr()),
+            "fmi2SetDebugLogging",
+            "unknown log category",
+        );
         let mut fs: fmi2FMUstate = null_mut();
         me.expect_error(fmi2SetFMUstate(me.c, fs), "fmi2SetFMUstate", "null");
         // Double free of an FMU state: the first free sets the pointer to NULL.
@@ -152,7 +184,13 @@ fn bad_arguments_are_errors() {
     // Instantiation failures return NULL with a message.
     let log = Mutex::new(Vec::<String>::new());
     let lg: fmi2CallbackLogger = unsafe { std::mem::transmute(logger as unsafe extern "C" fn(_, _, _, _, _, _)) };
-    let cb = fmi2CallbackFunctions { logger: lg, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: &log as *const _ as *mut c_void };
+    let cb = fmi2CallbackFunctions {
+        logger: lg,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: &log as *const _ as *mut c_void,
+    };
     let bad_uri = c"http://example.com/resources";
     for (kind, guid, uri, expect) in [
         (7, f.guid.as_ptr(), f.uri.as_ptr(), "fmuType 7"),

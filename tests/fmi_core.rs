@@ -158,7 +158,13 @@ fn free_rod_keeps_its_momentum() {
     };
     let run = |h: f64| {
         let mut m = rod();
-        for (n, v) in [("R_dot0[1]", 0.5), ("R_dot0[2]", -0.2), ("omega0[2]", 3.0), ("omega0[3]", 20.0), ("p_f0[1]", 2.0 * m.nominals()[7])] {
+        for (n, v) in [
+            ("R_dot0[1]", 0.5),
+            ("R_dot0[2]", -0.2),
+            ("omega0[2]", 3.0),
+            ("omega0[3]", 20.0),
+            ("p_f0[1]", 2.0 * m.nominals()[7]),
+        ] {
             m.set_real(vr(&m, n), v).unwrap();
         }
         m.set_real(vr(&m, "solver.step"), h).unwrap();
@@ -250,12 +256,14 @@ fn model_description_is_well_formed_and_complete() {
     loop {
         match reader.read_event() {
             Ok(quick_xml::events::Event::Eof) => break,
-            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e)) => match e.name().as_ref() {
-                b"ScalarVariable" => vars += 1,
-                b"Real" => derivs += e.attributes().flatten().filter(|a| a.key.as_ref() == b"derivative").count(),
-                b"Unknown" => unknowns += 1,
-                _ => {}
-            },
+            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e)) => {
+                match e.name().as_ref() {
+                    b"ScalarVariable" => vars += 1,
+                    b"Real" => derivs += e.attributes().flatten().filter(|a| a.key.as_ref() == b"derivative").count(),
+                    b"Unknown" => unknowns += 1,
+                    _ => {}
+                }
+            }
             Ok(_) => {}
             Err(e) => panic!("model description is not well-formed XML: {e}"),
         }
@@ -266,7 +274,13 @@ fn model_description_is_well_formed_and_complete() {
     assert_eq!(unknowns, n_out + m.n_states() + n_out + 2 * m.n_states());
     assert!(xml.contains("test&lt;&amp;&gt;") && xml.contains("a &quot;quoted&quot; body"));
     // No output depends on a force or moment input (no direct feedthrough).
-    let forces: Vec<usize> = m.variables().iter().enumerate().filter(|(_, v)| v.name.contains(".force[") || v.name.contains(".moment[")).map(|(i, _)| i + 1).collect();
+    let forces: Vec<usize> = m
+        .variables()
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.name.contains(".force[") || v.name.contains(".moment["))
+        .map(|(i, _)| i + 1)
+        .collect();
     let outputs = xml.split("<Outputs>").nth(1).unwrap().split("</Outputs>").next().unwrap();
     for line in outputs.lines().filter(|l| l.contains("dependencies")) {
         let deps = line.split("dependencies=\"").nth(1).unwrap().split('"').next().unwrap();

@@ -10,14 +10,19 @@ use thermoflex::fmi::FmiVersion;
 use thermoflex::fmi::package::model_description_of;
 
 fn check_committed(version: FmiVersion, file: &str, flag: &str) {
-    let xml = model_description_of(fmi_common::default_body(), &thermoflex::scene::default_scene().name, version).unwrap();
+    let xml =
+        model_description_of(fmi_common::default_body(), &thermoflex::scene::default_scene().name, version).unwrap();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     // Structure, names, causalities and dependencies must match exactly; the GUID (a hash
     // of the body's bits) and real-valued start/nominal values only to 6 significant
     // digits, since the last bits of a reduction may differ between machines and builds.
     if normalize(&committed) != normalize(&xml) {
-        let fresh = std::env::temp_dir().join(format!("thermoflex-modelDescription-{}-{}.xml", version.number(), std::process::id()));
+        let fresh = std::env::temp_dir().join(format!(
+            "thermoflex-modelDescription-{}-{}.xml",
+            version.number(),
+            std::process::id()
+        ));
         let _ = std::fs::write(&fresh, &xml);
         panic!(
             "{} is stale (the fresh one is at {}). Regenerate it with\n    cargo run -- fmu{flag} -o /tmp/default.fmu --write-model-description {file}",

@@ -138,7 +138,10 @@ fn truncated_file_is_reported_with_its_line() {
     let cut = lines[..nodes_at + 40].join("\n") + "\n";
     let msg = import_error(&cut);
     assert!(
-        msg.contains(&format!("line {}: unexpected end of file inside $Nodes (started at line {nodes_at})", nodes_at + 41)),
+        msg.contains(&format!(
+            "line {}: unexpected end of file inside $Nodes (started at line {nodes_at})",
+            nodes_at + 41
+        )),
         "{msg}"
     );
     let elems_at = line_of(&text, "$Elements");

@@ -47,7 +47,9 @@ fn errors(h: f64) -> Vec<f64> {
     let z0 = vec![1.0, -0.5, 0.7];
     let mut m = Mechanism::new(Vector3::zeros());
     let body = RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity());
-    let b = m.add_body("free", Box::new(body), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
+    let b = m
+        .add_body("free", Box::new(body), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6))
+        .unwrap();
     m.attach_first_order(b, Box::new(Relaxation { tau: model.tau.clone(), ..model }), z0.clone()).unwrap();
     let mut s = GeneralizedAlpha::new(&m, h, 0.8, SolverOptions::default()).unwrap();
     s.run_to(1.0).unwrap();
@@ -85,7 +87,9 @@ fn first_order_states_match_closed_form_at_second_order() {
 fn first_order_attachment_is_validated() {
     let mut m = Mechanism::new(Vector3::zeros());
     let body = RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity());
-    let b = m.add_body("free", Box::new(body), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
+    let b = m
+        .add_body("free", Box::new(body), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6))
+        .unwrap();
     let model = || Box::new(Relaxation { tau: vec![1.0, 2.0], u0: 0.0, omega: 0.0 });
     assert!(m.attach_first_order(b, model(), vec![0.0]).is_err(), "wrong z0 length");
     assert!(m.attach_first_order(5, model(), vec![0.0, 0.0]).is_err(), "no such body");

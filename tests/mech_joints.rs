@@ -11,7 +11,11 @@ use thermoflex::body::RigidBody;
 use thermoflex::mechanism::*;
 
 fn random_body(rng: &mut Rng) -> RigidBody {
-    let mut b = RigidBody::from_com(1.0 + rng.next().abs(), rng.vec3() * 0.1, Matrix3::from_diagonal(&Vector3::new(0.02, 0.03, 0.04)));
+    let mut b = RigidBody::from_com(
+        1.0 + rng.next().abs(),
+        rng.vec3() * 0.1,
+        Matrix3::from_diagonal(&Vector3::new(0.02, 0.03, 0.04)),
+    );
     for _ in 0..2 {
         let o = rng.rot().to_rotation_matrix().into_inner();
         b = b.with_marker(rng.vec3() * 0.3, o);
@@ -22,7 +26,11 @@ fn random_body(rng: &mut Rng) -> RigidBody {
 /// Max errors (Jacobian, velocity, acceleration), each relative to the magnitude compared.
 fn fd_errors(mech: &Mechanism, t: f64, rng: &mut Rng) -> (f64, f64, f64) {
     let poses: Vec<Pose> = (0..mech.n_bodies())
-        .map(|b| Pose { r: rng.vec3(), rot: rng.rot(), p_f: (0..mech.body(b).n_f()).map(|_| rng.next() * 0.1).collect() })
+        .map(|b| Pose {
+            r: rng.vec3(),
+            rot: rng.rot(),
+            p_f: (0..mech.body(b).n_f()).map(|_| rng.next() * 0.1).collect(),
+        })
         .collect();
     let nv = mech.n_vel();
     let v = DVector::from_fn(nv, |_, _| rng.next() * 3.0);
@@ -76,10 +84,25 @@ fn joint_jacobians_and_biases_match_finite_differences() {
         for kind in kinds(&mut rng) {
             for to_ground in [false, true] {
                 let mut m = Mechanism::new(Vector3::zeros());
-                m.add_body("a", Box::new(random_body(&mut rng)), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
-                m.add_body("b", Box::new(random_body(&mut rng)), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
+                m.add_body(
+                    "a",
+                    Box::new(random_body(&mut rng)),
+                    Pose::rigid(Vector3::zeros(), Default::default()),
+                    DVector::zeros(6),
+                )
+                .unwrap();
+                m.add_body(
+                    "b",
+                    Box::new(random_body(&mut rng)),
+                    Pose::rigid(Vector3::zeros(), Default::default()),
+                    DVector::zeros(6),
+                )
+                .unwrap();
                 let a = if to_ground {
-                    Attach::Ground(Frame { position: rng.vec3(), rotation: rng.rot().to_rotation_matrix().into_inner() })
+                    Attach::Ground(Frame {
+                        position: rng.vec3(),
+                        rotation: rng.rot().to_rotation_matrix().into_inner(),
+                    })
                 } else {
                     Attach::Marker { body: 0, marker: 1 }
                 };
@@ -87,7 +110,10 @@ fn joint_jacobians_and_biases_match_finite_differences() {
                 let (ej, ev, ea) = fd_errors(&m, 0.3, &mut rng);
                 // Tolerances: a few orders above the difference errors estimated above
                 // (second difference with ε = 1e-4: truncation ≈ 1e-8, round-off ≈ 1e-8).
-                assert!(ej < 1e-8 && ev < 1e-8 && ea < 1e-6, "trial {trial} {kind:?} ground={to_ground}: J {ej:e}, Φ̇ {ev:e}, Φ̈ {ea:e}");
+                assert!(
+                    ej < 1e-8 && ev < 1e-8 && ea < 1e-6,
+                    "trial {trial} {kind:?} ground={to_ground}: J {ej:e}, Φ̇ {ev:e}, Φ̈ {ea:e}"
+                );
             }
         }
     }
@@ -101,8 +127,15 @@ fn driver_jacobian_time_derivatives_and_bias_match_finite_differences() {
         AngleLaw::Custom(Box::new(|t: f64| (2.0 * t * t + t, 4.0 * t + 1.0, 4.0))),
     ] {
         let mut m = Mechanism::new(Vector3::zeros());
-        m.add_body("a", Box::new(random_body(&mut rng)), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
-        m.add_driver(RotationalDriver { body: 0, marker: 1, ground: rng.rot().to_rotation_matrix().into_inner(), law }).unwrap();
+        m.add_body(
+            "a",
+            Box::new(random_body(&mut rng)),
+            Pose::rigid(Vector3::zeros(), Default::default()),
+            DVector::zeros(6),
+        )
+        .unwrap();
+        m.add_driver(RotationalDriver { body: 0, marker: 1, ground: rng.rot().to_rotation_matrix().into_inner(), law })
+            .unwrap();
         for _ in 0..4 {
             let (ej, ev, ea) = fd_errors(&m, 0.7, &mut rng);
             assert!(ej < 1e-8 && ev < 1e-8 && ea < 1e-6, "driver: J {ej:e}, Φ̇ {ev:e}, Φ̈ {ea:e}");
@@ -116,10 +149,24 @@ fn flexible_marker_paths_match_finite_differences() {
     // of the bias (the ModalRod's marker 1 moves with p_f).
     let mut rng = Rng(777);
     let mut m = Mechanism::new(Vector3::zeros());
-    m.add_body("rod", Box::new(ModalRod::new(vec![100.0, 200.0, 300.0, 400.0])), Pose { r: Vector3::zeros(), rot: Default::default(), p_f: vec![0.0; 4] }, DVector::zeros(10)).unwrap();
-    m.add_body("b", Box::new(random_body(&mut rng)), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
-    m.add_joint(JointKind::Prismatic, Attach::Marker { body: 0, marker: 1 }, Attach::Marker { body: 1, marker: 0 }).unwrap();
-    m.add_joint(JointKind::Spherical, Attach::Marker { body: 1, marker: 1 }, Attach::Marker { body: 0, marker: 1 }).unwrap();
+    m.add_body(
+        "rod",
+        Box::new(ModalRod::new(vec![100.0, 200.0, 300.0, 400.0])),
+        Pose { r: Vector3::zeros(), rot: Default::default(), p_f: vec![0.0; 4] },
+        DVector::zeros(10),
+    )
+    .unwrap();
+    m.add_body(
+        "b",
+        Box::new(random_body(&mut rng)),
+        Pose::rigid(Vector3::zeros(), Default::default()),
+        DVector::zeros(6),
+    )
+    .unwrap();
+    m.add_joint(JointKind::Prismatic, Attach::Marker { body: 0, marker: 1 }, Attach::Marker { body: 1, marker: 0 })
+        .unwrap();
+    m.add_joint(JointKind::Spherical, Attach::Marker { body: 1, marker: 1 }, Attach::Marker { body: 0, marker: 1 })
+        .unwrap();
     let (ej, ev, ea) = fd_errors(&m, 0.0, &mut rng);
     assert!(ej < 1e-8 && ev < 1e-8 && ea < 1e-6, "modal: J {ej:e}, Φ̇ {ev:e}, Φ̈ {ea:e}");
 }
@@ -127,7 +174,8 @@ fn flexible_marker_paths_match_finite_differences() {
 #[test]
 fn invalid_joints_are_errors() {
     let mut m = Mechanism::new(Vector3::zeros());
-    let b = RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity()).with_marker(Vector3::zeros(), Matrix3::identity());
+    let b = RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity())
+        .with_marker(Vector3::zeros(), Matrix3::identity());
     m.add_body("a", Box::new(b), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(6)).unwrap();
     let g = Attach::Ground(Frame::at(Vector3::zeros()));
     assert!(m.add_joint(JointKind::Spherical, g, Attach::Marker { body: 0, marker: 3 }).is_err());
@@ -135,6 +183,14 @@ fn invalid_joints_are_errors() {
     assert!(m.add_joint(JointKind::Spherical, g, g).is_err());
     let bad = JointKind::Universal { axis_a: Vector3::new(2.0, 0.0, 0.0), axis_b: Vector3::y() };
     assert!(m.add_joint(bad, g, Attach::Marker { body: 0, marker: 0 }).is_err());
-    assert!(m.add_body("v", Box::new(RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity())), Pose::rigid(Vector3::zeros(), Default::default()), DVector::zeros(5)).is_err());
+    assert!(
+        m.add_body(
+            "v",
+            Box::new(RigidBody::from_com(1.0, Vector3::zeros(), Matrix3::identity())),
+            Pose::rigid(Vector3::zeros(), Default::default()),
+            DVector::zeros(5)
+        )
+        .is_err()
+    );
     assert_eq!(m.n_constraints(), 0);
 }

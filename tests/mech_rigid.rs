@@ -16,13 +16,19 @@ const G: f64 = 9.81;
 fn pendulum(theta0: f64) -> (Mechanism, f64) {
     let (m, l) = (1.0, 0.5);
     let ic = m * l * l / 12.0;
-    let rod = RigidBody::from_com(m, Vector3::new(0.5 * l, 0.0, 0.0), Matrix3::from_diagonal(&Vector3::new(1e-4, ic, ic)))
-        .with_marker(Vector3::zeros(), Matrix3::identity());
+    let rod =
+        RigidBody::from_com(m, Vector3::new(0.5 * l, 0.0, 0.0), Matrix3::from_diagonal(&Vector3::new(1e-4, ic, ic)))
+            .with_marker(Vector3::zeros(), Matrix3::identity());
     let mut mech = Mechanism::new(Vector3::new(0.0, -G, 0.0));
     // Body x axis along the rod; hanging straight down at θ = 0.
     let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -PI / 2.0 + theta0);
     mech.add_body("pendulum", Box::new(rod), Pose::rigid(Vector3::zeros(), rot), DVector::zeros(6)).unwrap();
-    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame::at(Vector3::zeros())), Attach::Marker { body: 0, marker: 0 }).unwrap();
+    mech.add_joint(
+        JointKind::Revolute,
+        Attach::Ground(Frame::at(Vector3::zeros())),
+        Attach::Marker { body: 0, marker: 0 },
+    )
+    .unwrap();
     // Small-angle period 2π √(I_O / (m g d)), I_O = m l²/3, d = l/2.
     let t0 = 2.0 * PI * ((m * l * l / 3.0) / (m * G * 0.5 * l)).sqrt();
     (mech, t0)
@@ -99,7 +105,12 @@ fn heavy_top_conserves_energy_vertical_momentum_and_spin() {
     let mut v = DVector::zeros(6);
     v[5] = 60.0;
     mech.add_body("top", Box::new(body), Pose::rigid(Vector3::zeros(), rot), v).unwrap();
-    mech.add_joint(JointKind::Spherical, Attach::Ground(Frame::at(Vector3::zeros())), Attach::Marker { body: 0, marker: 0 }).unwrap();
+    mech.add_joint(
+        JointKind::Spherical,
+        Attach::Ground(Frame::at(Vector3::zeros())),
+        Attach::Marker { body: 0, marker: 0 },
+    )
+    .unwrap();
     let h = 2e-4;
     let mut s = GeneralizedAlpha::new(&mech, h, 0.9, SolverOptions::default()).unwrap();
     let hz = |s: &GeneralizedAlpha| -> f64 {

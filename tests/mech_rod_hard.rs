@@ -90,7 +90,9 @@ fn elastic_rod_energy_balance_driver_work() {
         w_scale = w_scale.max(work.abs());
         e_scale = e_scale.max(de.abs());
     }
-    eprintln!("energy balance over 1 rev: max |ΔE − W| = {worst:e} J, max |W| = {w_scale:e} J, max |ΔE| = {e_scale:e} J");
+    eprintln!(
+        "energy balance over 1 rev: max |ΔE − W| = {worst:e} J, max |W| = {w_scale:e} J, max |ΔE| = {e_scale:e} J"
+    );
     // The kinetic energy swings by ~0.1 J per half revolution; the balance is closed to the
     // O(h²) error of the trapezoidal work integral and of the scheme (Ω h = 0.031 rad:
     // ~1e-3 relative) — bound 1 % of the energy swing.
@@ -125,16 +127,21 @@ fn crank_speed_at_the_first_bending_resonance_stays_stable() {
     let l = rod_length(&rb0);
     // Largest mid-span deflection per two revolutions, 10 revolutions, at ρ∞ = 0.5.
     let envelope = |steps_per_rev: usize| -> (Vec<f64>, GeneralizedAlpha<'_>) {
-        let mut s = GeneralizedAlpha::new(&model.mechanism, period / steps_per_rev as f64, 0.5, Default::default()).unwrap();
+        let mut s =
+            GeneralizedAlpha::new(&model.mechanism, period / steps_per_rev as f64, 0.5, Default::default()).unwrap();
         let hist = run(&model, &mut s, 10 * steps_per_rev);
-        let env = hist.chunks(2 * steps_per_rev).map(|c| c.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max)).collect();
+        let env =
+            hist.chunks(2 * steps_per_rev).map(|c| c.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max)).collect();
         (env, s)
     };
     let (coarse, s) = envelope(100);
     let (fine, _) = envelope(200);
     let st = s.stats();
     let (phi, unit) = drift(&s);
-    eprintln!("envelope per 2 rev: {coarse:.3?} (200 steps/rev: {fine:.3?}); Newton {} it / {} steps (max {}), fallbacks {}", st.iterations, st.steps, st.max_iterations_in_step, st.fallbacks);
+    eprintln!(
+        "envelope per 2 rev: {coarse:.3?} (200 steps/rev: {fine:.3?}); Newton {} it / {} steps (max {}), fallbacks {}",
+        st.iterations, st.steps, st.max_iterations_in_step, st.fallbacks
+    );
     let rel = coarse.iter().zip(&fine).map(|(c, f)| (c - f).abs() / f).fold(0.0, f64::max);
     eprintln!("largest relative difference of the envelopes, h vs h/2: {rel:.1e}");
     // Resonance: measured growth 1.7e-2 → 7.2e-2 m over the 10 revolutions (ζ = 0.01).
@@ -202,7 +209,10 @@ fn thermal_shock_stays_stable() {
     let el = hist.iter().map(|q| q[5]).collect::<Vec<_>>();
     let d_max = hist.iter().map(|q| q[3].hypot(q[4])).fold(0.0, f64::max);
     let (phi, unit) = drift(&s);
-    eprintln!("shock: T_max {t_max:.2} K (patch {hot:.2} K), elongation at end {:e} m, max deflection {d_max:e} m", el.last().unwrap());
+    eprintln!(
+        "shock: T_max {t_max:.2} K (patch {hot:.2} K), elongation at end {:e} m, max deflection {d_max:e} m",
+        el.last().unwrap()
+    );
     // The peak is the prescribed patch temperature (a maximum principle; the reduced field
     // holds the patch exactly through its constraint mode, overshoot elsewhere from modal
     // truncation bounded by 2 % of ΔT).
@@ -228,7 +238,8 @@ fn passes_the_extreme_positions() {
     let model = build(&scene, &rb);
     let omega = model.crank_speed;
     let n_rev = 400;
-    let mut s = GeneralizedAlpha::new(&model.mechanism, 2.0 * PI / omega / n_rev as f64, 0.8, Default::default()).unwrap();
+    let mut s =
+        GeneralizedAlpha::new(&model.mechanism, 2.0 * PI / omega / n_rev as f64, 0.8, Default::default()).unwrap();
     let l = rod_length(&rb);
     let k = model.mechanism.vel_range(SLIDER).start;
     let mut checked = 0;
@@ -330,8 +341,13 @@ fn spinning_rod(marker: usize) {
         v0[1] = -50.0 * rod_length(&rb);
     }
     let r0 = if marker == 0 { Vector3::zeros() } else { -Vector3::new(rod_length(&rb), 0.0, 0.0) };
-    mech.add_body("rod", Box::new(rod.clone()), Pose { r: r0, rot: UnitQuaternion::identity(), p_f: vec![0.0; rb.n_f] }, v0)
-        .unwrap();
+    mech.add_body(
+        "rod",
+        Box::new(rod.clone()),
+        Pose { r: r0, rot: UnitQuaternion::identity(), p_f: vec![0.0; rb.n_f] },
+        v0,
+    )
+    .unwrap();
     let hinge = Frame { position: Vector3::zeros(), rotation: Matrix3::identity() };
     mech.add_joint(JointKind::Spherical, Attach::Ground(hinge), Attach::Marker { body: 0, marker }).unwrap();
     mech.make_consistent(1e-12).unwrap();
@@ -349,7 +365,11 @@ fn spinning_rod(marker: usize) {
             worst = worst.max((energy(&s) - e0).abs());
         }
         let q = rod.elongation(&s.config(0));
-        eprintln!("spinning rod (hinge at marker {marker}) h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, elongation {q:e} m, end t {:.4}, {:?}", s.time(), res.as_ref().err());
+        eprintln!(
+            "spinning rod (hinge at marker {marker}) h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, elongation {q:e} m, end t {:.4}, {:?}",
+            s.time(),
+            res.as_ref().err()
+        );
         // Measured at h = 1e-4 s: 2.2e-7 E0 hinged at end0, 3.8e-5 E0 hinged at end1 (the
         // hinge there holds an interface coordinate, so the unresolved axial mode, ω h ≈ 2.4,
         // is excited and slightly damped by ρ∞ = 0.95); O(h²) plus that dissipation.
@@ -400,9 +420,13 @@ fn undriven_slider_crank_drift(h: f64) -> f64 {
     let mut mech = Mechanism::new(Vector3::zeros());
     let crank_mass = 0.5;
     let ic = crank_mass * r * r / 12.0;
-    let crank = RigidBody::from_com(crank_mass, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
-        .with_marker(Vector3::zeros(), zx)
-        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let crank = RigidBody::from_com(
+        crank_mass,
+        Vector3::new(0.0, 0.0, 0.5 * r),
+        Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)),
+    )
+    .with_marker(Vector3::zeros(), zx)
+    .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
     let mut vc = DVector::zeros(6);
     vc[3] = omega;
     mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), vc).unwrap();
@@ -410,18 +434,35 @@ fn undriven_slider_crank_drift(h: f64) -> f64 {
     let slider_pos = Vector3::new(x_s(l, 0.0), -e, 0.0);
     let u0 = (slider_pos - pin).normalize();
     let y0 = Vector3::z().cross(&u0).normalize();
-    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)])));
-    mech.add_body("rod", Box::new(rod.clone()), Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] }, DVector::zeros(6 + rb.n_f)).unwrap();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+        u0,
+        y0,
+        u0.cross(&y0),
+    ])));
+    mech.add_body(
+        "rod",
+        Box::new(rod.clone()),
+        Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] },
+        DVector::zeros(6 + rb.n_f),
+    )
+    .unwrap();
     let ms = 0.5 * rod.mass();
     let slider = RigidBody::from_com(ms, Vector3::zeros(), Matrix3::from_diagonal_element(ms * 0.02 * 0.02 / 6.0))
         .with_marker(Vector3::zeros(), zx)
         .with_marker(Vector3::zeros(), Matrix3::identity());
-    mech.add_body("slider", Box::new(slider), Pose::rigid(slider_pos, UnitQuaternion::identity()), DVector::zeros(6)).unwrap();
+    mech.add_body("slider", Box::new(slider), Pose::rigid(slider_pos, UnitQuaternion::identity()), DVector::zeros(6))
+        .unwrap();
     let mk = |body, marker| Attach::Marker { body, marker };
-    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0)).unwrap();
+    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0))
+        .unwrap();
     mech.add_joint(JointKind::Spherical, mk(0, 1), mk(1, 0)).unwrap();
     mech.add_joint(JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() }, mk(1, 1), mk(2, 1)).unwrap();
-    mech.add_joint(JointKind::Prismatic, Attach::Ground(Frame { position: Vector3::new(0.0, -e, 0.0), rotation: zx }), mk(2, 0)).unwrap();
+    mech.add_joint(
+        JointKind::Prismatic,
+        Attach::Ground(Frame { position: Vector3::new(0.0, -e, 0.0), rotation: zx }),
+        mk(2, 0),
+    )
+    .unwrap();
     mech.make_consistent(1e-12).unwrap();
     let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
     let mut s = GeneralizedAlpha::new(&mech, h, 0.95, Default::default()).unwrap();
@@ -436,7 +477,11 @@ fn undriven_slider_crank_drift(h: f64) -> f64 {
         worst = worst.max((energy(&s) - e0).abs());
         el = el.max(rod.elongation(&s.config(1)).abs());
     }
-    eprintln!("undriven slider-crank h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, max |elongation| {el:e} m, t {:.4}, {:?}", s.time(), res.as_ref().err());
+    eprintln!(
+        "undriven slider-crank h = {h:e}: E0 {e0:e} J, max |E − E0| {worst:e} J, max |elongation| {el:e} m, t {:.4}, {:?}",
+        s.time(),
+        res.as_ref().err()
+    );
     assert!(res.is_ok(), "{res:?}");
     worst / e0
 }
@@ -462,9 +507,13 @@ fn cone_with(universal: bool, h: f64, rho: f64, t_end: f64) -> f64 {
     let zx = Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()]);
     let mut mech = Mechanism::new(Vector3::zeros());
     let ic = 0.5 * r * r / 12.0;
-    let crank = RigidBody::from_com(0.5, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
-        .with_marker(Vector3::zeros(), zx)
-        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let crank = RigidBody::from_com(
+        0.5,
+        Vector3::new(0.0, 0.0, 0.5 * r),
+        Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)),
+    )
+    .with_marker(Vector3::zeros(), zx)
+    .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
     let mut vc = DVector::zeros(6);
     vc[3] = 150.0;
     mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), vc).unwrap();
@@ -472,13 +521,28 @@ fn cone_with(universal: bool, h: f64, rho: f64, t_end: f64) -> f64 {
     let p = Vector3::new((l * l - r * r).sqrt(), 0.0, 0.0);
     let u0 = (p - pin).normalize();
     let y0 = Vector3::z().cross(&u0).normalize();
-    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u0, y0, u0.cross(&y0)])));
-    mech.add_body("rod", Box::new(rod.clone()), Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] }, DVector::zeros(6 + rb.n_f)).unwrap();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+        u0,
+        y0,
+        u0.cross(&y0),
+    ])));
+    mech.add_body(
+        "rod",
+        Box::new(rod.clone()),
+        Pose { r: pin, rot, p_f: vec![0.0; rb.n_f] },
+        DVector::zeros(6 + rb.n_f),
+    )
+    .unwrap();
     let mk = |body, marker| Attach::Marker { body, marker };
-    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0)).unwrap();
+    mech.add_joint(JointKind::Revolute, Attach::Ground(Frame { position: Vector3::zeros(), rotation: zx }), mk(0, 0))
+        .unwrap();
     mech.add_joint(JointKind::Spherical, mk(0, 1), mk(1, 0)).unwrap();
     let end = Attach::Ground(Frame { position: p, rotation: Matrix3::identity() });
-    let kind = if universal { JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() } } else { JointKind::Spherical };
+    let kind = if universal {
+        JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() }
+    } else {
+        JointKind::Spherical
+    };
     mech.add_joint(kind, mk(1, 1), end).unwrap();
     mech.make_consistent(1e-12).unwrap();
     let energy = |s: &GeneralizedAlpha| s.energy() + rod.potential_energy(&s.config(1));
@@ -553,7 +617,10 @@ fn newton_iterations_per_step_on_the_default_scenes() {
         let st = s.stats();
         let per_step = (st.iterations - before.iterations) as f64 / 1000.0;
         let updates = (st.jacobian_updates - before.jacobian_updates) as f64 / 1000.0;
-        eprintln!("{name}: {per_step} Newton iterations and {updates} factorisations per step, {} fallbacks", st.fallbacks);
+        eprintln!(
+            "{name}: {per_step} Newton iterations and {updates} factorisations per step, {} fallbacks",
+            st.fallbacks
+        );
         assert!(per_step <= 2.3, "{name}: {per_step} iterations per step");
         assert!(updates <= 1.0 && st.fallbacks == 0, "{name}: {st:?}");
     }
@@ -593,11 +660,16 @@ fn newton_tolerance_error_and_cost() {
     let (loose, it_loose) = run(1e-4, 1e-6);
     let (half, _) = run(5e-5, 1e-12);
     // Max over the samples of |a − b| in column q (2 slider, 3/4 deflection y/z).
-    let diff = |a: &[[f64; 8]], b: &[[f64; 8]], q: usize| a.iter().zip(b).map(|(x, y)| (x[q] - y[q]).abs()).fold(0.0, f64::max);
+    let diff = |a: &[[f64; 8]], b: &[[f64; 8]], q: usize| {
+        a.iter().zip(b).map(|(x, y)| (x[q] - y[q]).abs()).fold(0.0, f64::max)
+    };
     for (q, name) in [(2, "slider position"), (3, "deflection y"), (4, "deflection z")] {
         let newton = diff(&default, &tight, q);
         let step = diff(&tight, &half, q);
-        eprintln!("{name}: Newton error {newton:.2e} m at 1e-9 ({:.2e} at 1e-6), step error {step:.2e} m", diff(&loose, &tight, q));
+        eprintln!(
+            "{name}: Newton error {newton:.2e} m at 1e-9 ({:.2e} at 1e-6), step error {step:.2e} m",
+            diff(&loose, &tight, q)
+        );
         assert!(newton < 1e-3 * step, "{name}: Newton error {newton:e} against step error {step:e}");
     }
     eprintln!("iterations per step: {it_loose} (1e-6), {it_default} (1e-9), {it_tight} (1e-12)");

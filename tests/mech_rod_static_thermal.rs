@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::sync::OnceLock;
 use thermoflex::body::FlexibleBody;
 use thermoflex::fe::{self, Sparse};
-use thermoflex::mechanism::monolithic::{self, ScheduledThermal, SceneModel};
+use thermoflex::mechanism::monolithic::{self, SceneModel, ScheduledThermal};
 use thermoflex::mechanism::{ROD, slider_crank};
 use thermoflex::reduction::ReducedBody;
 use thermoflex::scene::{self, PatchLoad, Scene};
@@ -288,8 +288,11 @@ fn rod_heated_at_rest_settles_to_full_fe_static_deformation() {
     mech.attach_first_order(ROD, Box::new(thermal), z_ss.as_slice().to_vec()).unwrap();
     mech.make_consistent(1e-12).unwrap();
     let rod_rot = mech.initial_poses()[ROD].rot.to_rotation_matrix().into_inner();
-    let model = SceneModel { mechanism: mech, rod, crank_speed: 0.0, reference_temperature: rb.material.reference_temperature };
-    let mut solver = GeneralizedAlpha::new(&model.mechanism, s.scene.solver.step, s.scene.solver.rho_inf, SolverOptions::default()).unwrap();
+    let model =
+        SceneModel { mechanism: mech, rod, crank_speed: 0.0, reference_temperature: rb.material.reference_temperature };
+    let mut solver =
+        GeneralizedAlpha::new(&model.mechanism, s.scene.solver.step, s.scene.solver.rho_inf, SolverOptions::default())
+            .unwrap();
 
     let t_full = full_steady_temperature(s);
     let (el, dy, dz) = full_static_deformation(s, &t_full, &rod_rot);

@@ -124,7 +124,6 @@ fn dead_centres_pass_without_trouble() {
             assert!(s.velocities()[k].abs() < 0.01, "slider speed {} at a dead centre", s.velocities()[k]);
         }
     }
-
 }
 
 #[test]
@@ -197,7 +196,8 @@ fn impossible_geometry_is_an_error() {
         .with_marker(Vector3::zeros(), Matrix3::identity())
         .with_marker(Vector3::new(0.2, 0.0, 0.0), Matrix3::identity());
     assert!(slider_crank(&spec(), Box::new(short), Vector3::zeros()).is_err());
-    let one_marker = RigidBody::from_com(0.1, Vector3::zeros(), Matrix3::identity() * 1e-4).with_marker(Vector3::zeros(), Matrix3::identity());
+    let one_marker = RigidBody::from_com(0.1, Vector3::zeros(), Matrix3::identity() * 1e-4)
+        .with_marker(Vector3::zeros(), Matrix3::identity());
     assert!(slider_crank(&spec(), Box::new(one_marker), Vector3::zeros()).is_err());
 }
 
@@ -228,7 +228,8 @@ fn stiff_structural_coordinates_need_and_get_the_structural_tangent() {
         let st = s.step().unwrap();
         assert!(st.iterations <= 8, "{st:?}");
     }
-    let mass_only = SolverOptions { tangent: Some(Tangent::Mass), fallback_to_finite_difference: false, ..Default::default() };
+    let mass_only =
+        SolverOptions { tangent: Some(Tangent::Mass), fallback_to_finite_difference: false, ..Default::default() };
     let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, mass_only).unwrap();
     let failed = (0..200).any(|_| s.step().is_err());
     assert!(failed, "expected the iteration without K_t to fail at ω h = 25");

@@ -88,7 +88,8 @@ fn full_model(s: &Scene) -> Full {
     for (k_if, name) in ["end0", "end1"].iter().enumerate() {
         let faces = fe::select_faces(&mesh, &FaceSelection { set: name.to_string(), within: None }).unwrap();
         let nodes = fe::face_nodes(&faces);
-        let xm: Vector3<f64> = nodes.iter().map(|&a| Vector3::from(mesh.nodes[a])).sum::<Vector3<f64>>() / nodes.len() as f64;
+        let xm: Vector3<f64> =
+            nodes.iter().map(|&a| Vector3::from(mesh.nodes[a])).sum::<Vector3<f64>>() / nodes.len() as f64;
         let base = 3 * n + 6 * k_if;
         for &a in &nodes {
             let r = Vector3::from(mesh.nodes[a]) - xm;
@@ -119,15 +120,7 @@ fn full_model(s: &Scene) -> Full {
         .map(|i| eig.eigenvectors.column(i).into_owned())
         .collect();
     let z = DMatrix::from_columns(&cols);
-    Full {
-        z,
-        k,
-        m,
-        kut,
-        capacity: dense(&model.capacity),
-        conductivity: dense(&model.conductivity),
-        n,
-    }
+    Full { z, k, m, kut, capacity: dense(&model.capacity), conductivity: dense(&model.conductivity), n }
 }
 
 fn generalized_eigenvalues(k: &DMatrix<f64>, m: &DMatrix<f64>) -> Vec<f64> {
@@ -264,4 +257,3 @@ fn invariants_total_mass_and_interface_rows() {
     let end0 = &rb.interfaces[0];
     assert!(end0.translation.norm() == 0.0 && end0.rotation.row(0).norm() == 0.0);
 }
-

@@ -10,7 +10,9 @@ use thermoflex::scene::{Effects, Material};
 
 /// Deterministic, irregular values (so a swapped index or field would show).
 fn fill(rows: usize, cols: usize, seed: f64) -> DMatrix<f64> {
-    DMatrix::from_fn(rows, cols, |i, j| (seed + 1.7 * i as f64 - 0.31 * j as f64).sin() * 10f64.powi((i % 5) as i32 - 2))
+    DMatrix::from_fn(rows, cols, |i, j| {
+        (seed + 1.7 * i as f64 - 0.31 * j as f64).sin() * 10f64.powi((i % 5) as i32 - 2)
+    })
 }
 
 fn body() -> ReducedBody {
@@ -50,13 +52,41 @@ fn body() -> ReducedBody {
         c_tt: fill(n_t, n_t, 4.0),
         k_tt: fill(n_t, n_t, 5.0),
         interfaces: vec![
-            InterfaceRows { name: "crank_pin".into(), position: [0.0, 0.0, 0.0], translation: fill(3, n_p, 6.0), rotation: fill(3, n_p, 7.0) },
-            InterfaceRows { name: "piston_pin".into(), position: [0.1, 0.0, 0.0], translation: fill(3, n_p, 8.0), rotation: fill(3, n_p, 9.0) },
+            InterfaceRows {
+                name: "crank_pin".into(),
+                position: [0.0, 0.0, 0.0],
+                translation: fill(3, n_p, 6.0),
+                rotation: fill(3, n_p, 7.0),
+            },
+            InterfaceRows {
+                name: "piston_pin".into(),
+                position: [0.1, 0.0, 0.0],
+                translation: fill(3, n_p, 8.0),
+                rotation: fill(3, n_p, 9.0),
+            },
         ],
         patches: vec![
-            PatchRows { name: "hot".into(), kind: PatchKind::Temperature, coordinates: vec![1], load: DVector::from_vec(vec![0.0, 1.5]), area: 2e-4 },
-            PatchRows { name: "air".into(), kind: PatchKind::Convection, coordinates: vec![], load: DVector::from_vec(vec![-0.25, 3.0]), area: 5e-3 },
-            PatchRows { name: "torch".into(), kind: PatchKind::HeatFlux, coordinates: vec![], load: DVector::from_vec(vec![f64::MIN_POSITIVE, 1e300]), area: 1e-6 },
+            PatchRows {
+                name: "hot".into(),
+                kind: PatchKind::Temperature,
+                coordinates: vec![1],
+                load: DVector::from_vec(vec![0.0, 1.5]),
+                area: 2e-4,
+            },
+            PatchRows {
+                name: "air".into(),
+                kind: PatchKind::Convection,
+                coordinates: vec![],
+                load: DVector::from_vec(vec![-0.25, 3.0]),
+                area: 5e-3,
+            },
+            PatchRows {
+                name: "torch".into(),
+                kind: PatchKind::HeatFlux,
+                coordinates: vec![],
+                load: DVector::from_vec(vec![f64::MIN_POSITIVE, 1e300]),
+                area: 1e-6,
+            },
         ],
         probe: PointRows { position: [0.05, 0.01, 0.005], translation: fill(3, n_p, 10.0) },
         field: FieldRows {

@@ -97,9 +97,13 @@ fn prescribed_band_temperature_follows_the_fe_transient_with_shifted_modes() {
     let plain = scene_with(file, &[]);
     let rb0 = reduced(&plain);
     assert_eq!(rb0.n_t_modes, rb0.time_constants_s.len(), "no shifted modes unless asked for");
-    let full = FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
+    let full =
+        FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
     let mut last = errors(&plain, &rb0, &full);
-    println!("static constraint modes only: T_mean error {:.3} K, field error {:.2} K (p_T {})", last.0, last.1, rb0.n_t);
+    println!(
+        "static constraint modes only: T_mean error {:.3} K, field error {:.2} K (p_T {})",
+        last.0, last.1, rb0.n_t
+    );
     // The FE transient itself undershoots the ambient next to the band (quadratic elements
     // with a consistent capacity matrix under a front much thinner than an element).
     let fe_min = full.temperatures.iter().map(|t| t.min()).fold(0.0, f64::min);
@@ -128,10 +132,14 @@ fn heat_flux_peak_follows_the_fe_transient_with_shifted_load_responses() {
     let mut plain = scene_with(file, &[]);
     plain.reduction.thermal_constraint_modes = true;
     let rb0 = reduced(&plain);
-    let full = FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
+    let full =
+        FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
     let peak = full.summaries.iter().map(|x| x[0]).fold(0.0, f64::max) - plain.body.material.reference_temperature;
     let e0 = errors(&plain, &rb0, &full);
-    println!("uniform torch coordinate, static: T_mean error {:.3} K, field error {:.2} K of a {peak:.0} K peak rise", e0.0, e0.1);
+    println!(
+        "uniform torch coordinate, static: T_mean error {:.3} K, field error {:.2} K of a {peak:.0} K peak rise",
+        e0.0, e0.1
+    );
     // A uniform patch coordinate holds the torch band isothermal: the peak under it is lost
     // whatever the time scales (≈ 117 K measured with them).
     assert!(e0.1 > 80.0, "{e0:?}");
@@ -140,7 +148,10 @@ fn heat_flux_peak_follows_the_fe_transient_with_shifted_load_responses() {
     sc.reduction.thermal_constraint_modes = false;
     let rb = reduced(&sc);
     let e = errors(&sc, &rb, &full);
-    println!("flux load with time scales {SCALES:?}: T_mean error {:.4} K, field error {:.2} K (p_T {})", e.0, e.1, rb.n_t);
+    println!(
+        "flux load with time scales {SCALES:?}: T_mean error {:.4} K, field error {:.2} K (p_T {})",
+        e.0, e.1, rb.n_t
+    );
     // Measured 0.002 K and 3.0 K of the 267 K peak rise.
     assert!(e.0 < 0.05 && e.1 < 10.0, "{e:?}");
 }

@@ -149,9 +149,17 @@ fn solver_and_reduction_settings() {
     check(&error_of("end_time = 0.2", "end_time = -1.0"), "solver.end_time", &["positive"]);
     check(&error_of("step = 1e-4", "step = 0.5"), "solver.step", &["step <= end_time"]);
     check(&error_of("rho_inf = 0.8", "rho_inf = 1.5"), "solver.rho_inf", &["0 <= ρ∞ <= 1", "1.5"]);
-    check(&error_of("rho_inf = 0.8", "rho_inf = 0.8\nnewton_rtol = 0.01"), "solver.newton_rtol", &["newton_rtol <= 1e-3", "0.01"]);
+    check(
+        &error_of("rho_inf = 0.8", "rho_inf = 0.8\nnewton_rtol = 0.01"),
+        "solver.newton_rtol",
+        &["newton_rtol <= 1e-3", "0.01"],
+    );
     check(&error_of("rho_inf = 0.8", "rho_inf = 0.8\nnewton_rtol = 0.0"), "solver.newton_rtol", &["0 < newton_rtol"]);
-    check(&error_of("rho_inf = 0.8", "rho_inf = 0.8\nnewton_atol = 1e-3"), "solver.newton_atol", &["newton_atol <= 1e-6"]);
+    check(
+        &error_of("rho_inf = 0.8", "rho_inf = 0.8\nnewton_atol = 1e-3"),
+        "solver.newton_atol",
+        &["newton_atol <= 1e-6"],
+    );
     check(
         &error_of("thermal_modes = 6", "thermal_modes = 6\ndamping_ratio = -0.1"),
         "reduction.damping_ratio",

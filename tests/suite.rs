@@ -45,7 +45,7 @@ mod output_csv_vtk;
 mod output_plots;
 mod reduction_cb;
 mod reduction_file;
+mod reduction_thermal_shifted;
 mod scene_errors;
 mod scene_files;
-mod reduction_thermal_shifted;
 mod study_sweep;

@@ -9,9 +9,9 @@
 //! kinematics.
 
 use super::{Body, Config, Marker};
+use crate::kernels;
 use crate::reduction::{FieldRows, PointRows, ReducedBody};
 use crate::scene::Effects;
-use crate::kernels;
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 
 /// Why a body model could not be built or evaluated.
@@ -255,11 +255,7 @@ impl FlexibleBody {
 
     /// Scratch buffers for [`FlexibleBody::evaluate_into`].
     pub fn workspace(&self) -> Workspace {
-        Workspace {
-            p: DVector::zeros(self.n_i),
-            e: DVector::zeros(9 * self.n_i),
-            c: DMatrix::zeros(9, self.n_f),
-        }
+        Workspace { p: DVector::zeros(self.n_i), e: DVector::zeros(9 * self.n_i), c: DMatrix::zeros(9, self.n_f) }
     }
 
     /// p_T as given, or zero when the configuration carries none.
@@ -330,7 +326,14 @@ impl FlexibleBody {
     }
 
     /// [`FlexibleBody::evaluate_into`] into views (a mechanism's diagonal blocks).
-    fn evaluate_views(&self, c: &Config, g: &Vector3<f64>, ws: &mut Workspace, m: &mut DMatrixViewMut<f64>, h: &mut DVectorViewMut<f64>) {
+    fn evaluate_views(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        ws: &mut Workspace,
+        m: &mut DMatrixViewMut<f64>,
+        h: &mut DVectorViewMut<f64>,
+    ) {
         #[cfg(target_arch = "x86_64")]
         if kernels::has_avx2() {
             // SAFETY: the CPU has AVX2.
@@ -341,12 +344,26 @@ impl FlexibleBody {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn evaluate_views_avx2(&self, c: &Config, g: &Vector3<f64>, ws: &mut Workspace, m: &mut DMatrixViewMut<f64>, h: &mut DVectorViewMut<f64>) {
+    unsafe fn evaluate_views_avx2(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        ws: &mut Workspace,
+        m: &mut DMatrixViewMut<f64>,
+        h: &mut DVectorViewMut<f64>,
+    ) {
         self.evaluate_views_with(c, g, ws, m, h)
     }
 
     #[inline(always)]
-    fn evaluate_views_with(&self, c: &Config, g: &Vector3<f64>, ws: &mut Workspace, m: &mut DMatrixViewMut<f64>, h: &mut DVectorViewMut<f64>) {
+    fn evaluate_views_with(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        ws: &mut Workspace,
+        m: &mut DMatrixViewMut<f64>,
+        h: &mut DVectorViewMut<f64>,
+    ) {
         let inr = self.inertia(c.p_f, c.p_t, ws);
         let a = c.rot.to_rotation_matrix().into_inner();
         self.fill_mass(&a, &inr, ws, m);
@@ -542,11 +559,8 @@ impl FlexibleBody {
         }
         let t = self.nodal_temperatures(p_t);
         let t_max = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let mean = self.t_ref + self.field.mean_temperature.as_slice()[..self.n_t]
-            .iter()
-            .zip(p_t)
-            .map(|(a, b)| a * b)
-            .sum::<f64>();
+        let mean = self.t_ref
+            + self.field.mean_temperature.as_slice()[..self.n_t].iter().zip(p_t).map(|(a, b)| a * b).sum::<f64>();
         (t_max, mean)
     }
 
@@ -667,7 +681,14 @@ impl Body for FlexibleBody {
         FlexibleBody::workspace(self)
     }
 
-    fn evaluate(&self, c: &Config, g: &Vector3<f64>, ws: &mut Workspace, mass: &mut DMatrixViewMut<f64>, forces: &mut DVectorViewMut<f64>) {
+    fn evaluate(
+        &self,
+        c: &Config,
+        g: &Vector3<f64>,
+        ws: &mut Workspace,
+        mass: &mut DMatrixViewMut<f64>,
+        forces: &mut DVectorViewMut<f64>,
+    ) {
         // One pass over the inertia invariants for both (they are most of the cost).
         self.evaluate_views(c, g, ws, mass, forces);
     }

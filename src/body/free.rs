@@ -194,7 +194,10 @@ impl FreeBody {
                 });
             }
             if let Some(i) = v.iter().position(|f| !f.iter().all(|c| c.is_finite())) {
-                return Err(BodyError::Input { what: format!("interface {what}[{i}]"), message: "is not finite".into() });
+                return Err(BodyError::Input {
+                    what: format!("interface {what}[{i}]"),
+                    message: "is not finite".into(),
+                });
             }
         }
         if !inputs.gravity.iter().all(|c| c.is_finite()) {

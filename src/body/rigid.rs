@@ -43,7 +43,13 @@ impl Body for RigidBody {
 
     fn mass_matrix(&self, c: &Config) -> DMatrix<f64> {
         let (mut m, mut h) = (DMatrix::zeros(6, 6), DVector::zeros(6));
-        self.evaluate(c, &Vector3::zeros(), &mut super::Workspace::default(), &mut m.view_mut((0, 0), (6, 6)), &mut h.rows_mut(0, 6));
+        self.evaluate(
+            c,
+            &Vector3::zeros(),
+            &mut super::Workspace::default(),
+            &mut m.view_mut((0, 0), (6, 6)),
+            &mut h.rows_mut(0, 6),
+        );
         m
     }
 

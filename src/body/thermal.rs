@@ -178,7 +178,10 @@ impl ThermalModel {
                 });
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(BodyError::Input { what: format!("thermal input `{what}`[{i}]"), message: "is not finite".into() });
+                return Err(BodyError::Input {
+                    what: format!("thermal input `{what}`[{i}]"),
+                    message: "is not finite".into(),
+                });
             }
         }
         Ok(())

@@ -16,9 +16,9 @@
 //! `√(w det J)` (symmetric ones computed once per pair), in buffers owned by the kernel,
 //! so integrating an element allocates nothing.
 
+use super::ElementKind;
 use super::quadrature::solid_rule;
 use super::shape::{eval, natural_nodes, node_count};
-use super::ElementKind;
 use nalgebra::{Matrix3, Vector3};
 
 /// An element whose det J relative to its size cube (times the reference volume) falls

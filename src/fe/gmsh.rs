@@ -15,8 +15,8 @@ use std::path::Path;
 
 /// Reads a Gmsh 4.1 ASCII mesh file.
 pub fn read(path: &Path) -> Result<Mesh, FeError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| FeError::File { path: path.display().to_string(), message: e.to_string() })?;
+    let bytes =
+        std::fs::read(path).map_err(|e| FeError::File { path: path.display().to_string(), message: e.to_string() })?;
     parse(&bytes, &path.display().to_string())
 }
 
@@ -107,14 +107,23 @@ impl<'a> Reader<'a> {
     fn line(&mut self, section: &str, start: usize) -> Result<(usize, &'a str), FeError> {
         let at = self.line + 1;
         self.try_line().ok_or_else(|| {
-            self.err(at, format!("unexpected end of file inside ${section} (started at line {start}): the file is truncated"))
+            self.err(
+                at,
+                format!("unexpected end of file inside ${section} (started at line {start}): the file is truncated"),
+            )
         })
     }
 
     /// The next line parsed as whitespace-separated numbers, with at least `min` of them.
-    fn numbers<T: std::str::FromStr>(&mut self, section: &str, start: usize, min: usize) -> Result<(usize, Vec<T>), FeError> {
+    fn numbers<T: std::str::FromStr>(
+        &mut self,
+        section: &str,
+        start: usize,
+        min: usize,
+    ) -> Result<(usize, Vec<T>), FeError> {
         let (ln, text) = self.line(section, start)?;
-        let v = parse_numbers(text).ok_or_else(|| self.err(ln, format!("expected numbers in ${section}, found \"{}\"", clip(text))))?;
+        let v = parse_numbers(text)
+            .ok_or_else(|| self.err(ln, format!("expected numbers in ${section}, found \"{}\"", clip(text))))?;
         if v.len() < min {
             return Err(self.err(ln, format!("expected at least {min} numbers in ${section}, found {}", v.len())));
         }
@@ -242,7 +251,10 @@ impl<'a> Reader<'a> {
         for _ in 0..head[0] {
             let (bl, b) = self.numbers::<i64>("Elements", start, 4)?;
             let (dim, entity, ty, n) = (b[0], b[1], b[2], b[3]);
-            let info = u32::try_from(ty).ok().and_then(element_type).ok_or_else(|| self.err(bl, format!("unknown element type {ty}")))?;
+            let info = u32::try_from(ty)
+                .ok()
+                .and_then(element_type)
+                .ok_or_else(|| self.err(bl, format!("unknown element type {ty}")))?;
             if let TypeInfo::Unsupported(what, _) = info {
                 return Err(self.err(bl, format!(
                     "element type {ty} ({what}) is not supported (volumes: 4 tet4, 5 hex8, 11 tet10, 17 hex20; surfaces: 2 tri3, 3 quad4, 9 tri6, 16 quad8)"
@@ -253,7 +265,10 @@ impl<'a> Reader<'a> {
             for _ in 0..n.max(0) {
                 let (ln, v) = self.numbers::<usize>("Elements", start, 1)?;
                 if v.len() != nn + 1 {
-                    return Err(self.err(ln, format!("element {}: type {ty} needs {nn} nodes, the line has {}", v[0], v.len() - 1)));
+                    return Err(self.err(
+                        ln,
+                        format!("element {}: type {ty} needs {nn} nodes, the line has {}", v[0], v.len() - 1),
+                    ));
                 }
                 block.elements.push((v[1..].to_vec(), ln));
             }
@@ -295,7 +310,10 @@ impl File {
     /// Physical names of an entity's groups.
     fn group_names(&self, r: &Reader, dim: i64, entity: i64, block_line: usize) -> Result<Vec<String>, FeError> {
         let Some((phys, eline)) = self.entities.get(&(dim, entity)) else {
-            return Err(r.err(block_line, format!("element block refers to entity ({dim}, {entity}), which $Entities does not list")));
+            return Err(r.err(
+                block_line,
+                format!("element block refers to entity ({dim}, {entity}), which $Entities does not list"),
+            ));
         };
         phys.iter()
             .map(|&p| {
@@ -364,7 +382,10 @@ impl File {
                     for (tags, ln) in &b.elements {
                         for &t in tags {
                             let Some(&i) = used.get(&t) else {
-                                return Err(r.err(*ln, format!("node {t} of a physical point/curve is not a node of the volume mesh")));
+                                return Err(r.err(
+                                    *ln,
+                                    format!("node {t} of a physical point/curve is not a node of the volume mesh"),
+                                ));
                             };
                             for n in &names {
                                 mesh.node_sets.entry(n.clone()).or_default().push(i);
@@ -398,7 +419,11 @@ fn volume_face(
 ) -> Result<Face, FeError> {
     let mut nodes = Vec::with_capacity(tags.len());
     for &t in tags {
-        nodes.push(*used.get(&t).ok_or_else(|| r.err(ln, format!("surface element node {t} is not a node of the volume mesh")))?);
+        nodes.push(
+            *used
+                .get(&t)
+                .ok_or_else(|| r.err(ln, format!("surface element node {t} is not a node of the volume mesh")))?,
+        );
     }
     let nc = face_corner_count(kind);
     let mut key = [usize::MAX; 4];
@@ -406,9 +431,9 @@ fn volume_face(
     key.sort_unstable();
     match faces.get(&key) {
         None => Err(r.err(ln, "surface element is not a face of any volume element")),
-        Some((f, _)) if f.kind != kind => {
-            Err(r.err(ln, format!("surface element is a {kind:?} but the volume element face under it is a {:?}", f.kind)))
-        }
+        Some((f, _)) if f.kind != kind => Err(
+            r.err(ln, format!("surface element is a {kind:?} but the volume element face under it is a {:?}", f.kind))
+        ),
         Some((f, 1)) => Ok(f.clone()),
         Some(_) => Ok(Face { kind, nodes }),
     }

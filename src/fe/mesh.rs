@@ -50,11 +50,7 @@ pub fn build_mesh(source: &MeshSource, base_dir: &Path) -> Result<Mesh, FeError>
 }
 
 fn positive(name: &str, v: f64) -> Result<(), FeError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(FeError::Mesh(format!("{name} = {v} m (must be > 0)")))
-    }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(FeError::Mesh(format!("{name} = {v} m (must be > 0)"))) }
 }
 
 /// A quadrilateral mesh of the cross-section: (y, z) points and counter-clockwise quads.
@@ -301,7 +297,10 @@ pub fn select_faces(mesh: &Mesh, sel: &FaceSelection) -> Result<Vec<Face>, FeErr
     };
     let n = mesh.nodes.len();
     if let Some(f) = set.iter().find(|f| f.nodes.iter().any(|&a| a >= n)) {
-        return Err(FeError::Mesh(format!("face set \"{}\": face {:?} has a node out of range ({n} nodes)", sel.set, f.nodes)));
+        return Err(FeError::Mesh(format!(
+            "face set \"{}\": face {:?} has a node out of range ({n} nodes)",
+            sel.set, f.nodes
+        )));
     }
     let faces: Vec<Face> = match &sel.within {
         None => set.clone(),

@@ -138,7 +138,10 @@ mod tests {
             for a in 0..=deg {
                 for b in 0..=deg - a {
                     for c in 0..=deg - a - b {
-                        let q: f64 = rule.iter().map(|(x, w)| w * x[0].powi(a as i32) * x[1].powi(b as i32) * x[2].powi(c as i32)).sum();
+                        let q: f64 = rule
+                            .iter()
+                            .map(|(x, w)| w * x[0].powi(a as i32) * x[1].powi(b as i32) * x[2].powi(c as i32))
+                            .sum();
                         let exact = fact(a) * fact(b) * fact(c) / fact(a + b + c + 3);
                         assert!((q - exact).abs() < tol * exact, "tet x^{a} y^{b} z^{c}: {q} vs {exact}");
                     }
@@ -164,7 +167,8 @@ mod tests {
             for a in 0..=deg {
                 for b in 0..=deg {
                     for c in 0..=deg {
-                        let q: f64 = solid_rule(kind).iter().map(|(x, w)| w * x[0].powi(a) * x[1].powi(b) * x[2].powi(c)).sum();
+                        let q: f64 =
+                            solid_rule(kind).iter().map(|(x, w)| w * x[0].powi(a) * x[1].powi(b) * x[2].powi(c)).sum();
                         let exact = m1(a as u32) * m1(b as u32) * m1(c as u32);
                         assert!((q - exact).abs() < 1e-13, "{kind:?} x^{a} y^{b} z^{c}");
                     }

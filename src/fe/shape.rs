@@ -65,8 +65,7 @@ const HEX_EDGES: [[usize; 2]; 12] =
 const TET_EDGES: [[usize; 2]; 6] = [[0, 1], [1, 2], [2, 0], [3, 0], [3, 2], [3, 1]];
 
 /// Hexahedron faces by corners, ordered so the right-hand rule gives the outward normal.
-const HEX_FACES: [[usize; 4]; 6] =
-    [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [3, 7, 6, 2], [0, 4, 7, 3], [1, 2, 6, 5]];
+const HEX_FACES: [[usize; 4]; 6] = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [3, 7, 6, 2], [0, 4, 7, 3], [1, 2, 6, 5]];
 /// Tetrahedron faces by corners, outward by the right-hand rule.
 const TET_FACES: [[usize; 3]; 4] = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
 
@@ -396,7 +395,8 @@ mod tests {
                 let mut dn = vec![[0.0; 2]; f.nodes.len()];
                 for (b, xb) in nat.iter().enumerate() {
                     face_eval(f.kind, *xb, &mut n, &mut dn);
-                    let x: Vec<f64> = (0..3).map(|i| f.nodes.iter().zip(&n).map(|(&a, na)| na * xn[a][i]).sum()).collect();
+                    let x: Vec<f64> =
+                        (0..3).map(|i| f.nodes.iter().zip(&n).map(|(&a, na)| na * xn[a][i]).sum()).collect();
                     for i in 0..3 {
                         assert!((x[i] - xn[f.nodes[b]][i]).abs() < 1e-14);
                     }

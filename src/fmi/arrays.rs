@@ -87,19 +87,32 @@ impl Arrays {
                     run += 1;
                 }
                 let idx_of_run: Vec<Vec<usize>> = split[i..i + run].iter().filter_map(|(_, k)| k.clone()).collect();
-                let dims: Vec<usize> = (0..first.len()).map(|d| idx_of_run.iter().map(|k| k[d]).max().unwrap_or(1)).collect();
+                let dims: Vec<usize> =
+                    (0..first.len()).map(|d| idx_of_run.iter().map(|k| k[d]).max().unwrap_or(1)).collect();
                 if row_major(&dims) == idx_of_run {
                     for s in &mut of_scalar[i..i + run] {
                         *s = variables.len();
                     }
-                    variables.push(ArrayVariable { name: base.clone(), value_reference: i as u32, first: i as u32, len: run, dims });
+                    variables.push(ArrayVariable {
+                        name: base.clone(),
+                        value_reference: i as u32,
+                        first: i as u32,
+                        len: run,
+                        dims,
+                    });
                     i += run;
                     continue;
                 }
                 run = 1;
             }
             of_scalar[i] = variables.len();
-            variables.push(ArrayVariable { name: vars[i].name.clone(), value_reference: i as u32, first: i as u32, len: 1, dims: Vec::new() });
+            variables.push(ArrayVariable {
+                name: vars[i].name.clone(),
+                value_reference: i as u32,
+                first: i as u32,
+                len: 1,
+                dims: Vec::new(),
+            });
             i += run;
         }
         Arrays { variables, time_value_reference: vars.len() as u32, of_scalar }

@@ -173,7 +173,6 @@ pub mod nominal {
     pub const TEMPERATURE: f64 = 10.0;
 }
 
-
 /// The mutable per-instance state: everything an FMU state snapshot has to hold.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelState {
@@ -214,14 +213,14 @@ impl ModelState {
         if bytes.len() != 40 + 8 * total {
             return Err(format!("serialized FMU state: {} bytes, expected {}", bytes.len(), 40 + 8 * total));
         }
-        let vals: Vec<f64> = bytes[40..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect();
+        let vals: Vec<f64> =
+            bytes[40..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect();
         let (t, rest) = vals.split_at(1);
         let (x, rest) = rest.split_at(want[1]);
         let (p, u) = rest.split_at(want[2]);
         Ok(ModelState { time: t[0], x: x.to_vec(), parameters: p.to_vec(), inputs: u.to_vec() })
     }
 }
-
 
 /// The model: the free body, its variable table and the per-instance state.
 pub struct Model {
@@ -253,7 +252,8 @@ impl Model {
     pub fn new(rb: &ReducedBody) -> Result<Model, String> {
         let free = FreeBody::new(rb).map_err(|e| e.to_string())?;
         let sl = free.layout();
-        let layout = Layout { n_f: sl.n_f, n_markers: free.body().n_markers(), n_z: sl.n_z, n_patches: rb.patches.len() };
+        let layout =
+            Layout { n_f: sl.n_f, n_markers: free.body().n_markers(), n_z: sl.n_z, n_patches: rb.patches.len() };
         if sl.n != layout.n_x() || sl.z != layout.z0() || sl.r_dot != layout.v0() {
             return Err(format!("free body state layout {sl:?} does not match the FMI layout {layout:?}"));
         }
@@ -283,7 +283,18 @@ impl Model {
         initial.x = start_states(&layout, &initial.parameters);
         let arrays = Arrays::of(&variables);
         let value_references = variables.iter().map(|v| (v.slot, v.value_reference)).collect();
-        Ok(Model { free, patches, t_ref, layout, variables, arrays, value_references, nominals, state: initial.clone(), initial })
+        Ok(Model {
+            free,
+            patches,
+            t_ref,
+            layout,
+            variables,
+            arrays,
+            value_references,
+            nominals,
+            state: initial.clone(),
+            initial,
+        })
     }
 
     pub fn layout(&self) -> &Layout {
@@ -517,7 +528,12 @@ impl Model {
     /// depends on p_T depends on them without delay).
     fn temperature_input_deps(&self) -> Vec<Dep> {
         let u0 = self.layout.u_patch0();
-        self.patches.iter().enumerate().filter(|(_, (k, _))| *k == PatchKind::Temperature).map(|(j, _)| Dep::Input(u0 + j)).collect()
+        self.patches
+            .iter()
+            .enumerate()
+            .filter(|(_, (k, _))| *k == PatchKind::Temperature)
+            .map(|(j, _)| Dep::Input(u0 + j))
+            .collect()
     }
 
     /// Whether the displacement field depends on p_T (thermally induced deformation).
@@ -584,12 +600,21 @@ impl Model {
     /// Directional derivative Σ_j ∂unknown/∂known_j · dv_j of derivatives/outputs with
     /// respect to states/inputs, by central differences (error O(ε²) relative to the
     /// nominal scale, ε = 1e-6).
-    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
         let mut scale: f64 = 0.0;
         for (&vr, &d) in knowns.iter().zip(dv) {
             let var = self.variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
             if !matches!(var.slot, Slot::State(_) | Slot::Input(_)) {
-                return Err(format!("{}: directional derivatives are with respect to states and inputs only", var.name));
+                return Err(format!(
+                    "{}: directional derivatives are with respect to states and inputs only",
+                    var.name
+                ));
             }
             if !d.is_finite() {
                 return Err(format!("seed for {} is not finite", var.name));
@@ -841,79 +866,257 @@ fn variable_table(l: &Layout, nominals: &[f64], rb: &ReducedBody, gravity_on: bo
         states.push((idx("p_f_dot", i), "1/s", "1/s2", format!("structural velocity ṗ_f,{}", i + 1)));
     }
     for i in 0..l.n_z {
-        states.push((idx("z", i), "1", "1/s", format!("thermal state z_{} = p_T,{} + (G p_c)_{} (temperature rise coordinate)", i + 1, i + 1, i + 1)));
+        states.push((
+            idx("z", i),
+            "1",
+            "1/s",
+            format!("thermal state z_{} = p_T,{} + (G p_c)_{} (temperature rise coordinate)", i + 1, i + 1, i + 1),
+        ));
     }
     debug_assert_eq!(states.len(), l.n_x());
 
     let mut vars = Vec::new();
-    let push = |vars: &mut Vec<Variable>, name: String, causality, variability, initial, start, nominal, description: String, unit: Option<&'static str>, slot| {
+    let push = |vars: &mut Vec<Variable>,
+                name: String,
+                causality,
+                variability,
+                initial,
+                start,
+                nominal,
+                description: String,
+                unit: Option<&'static str>,
+                slot| {
         let value_reference = vars.len() as u32;
-        vars.push(Variable { name, value_reference, causality, variability, initial, start, nominal, description, unit, slot });
+        vars.push(Variable {
+            name,
+            value_reference,
+            causality,
+            variability,
+            initial,
+            start,
+            nominal,
+            description,
+            unit,
+            slot,
+        });
     };
     use Causality::*;
     use Variability::*;
     for (i, (name, unit, _, d)) in states.iter().enumerate() {
-        push(&mut vars, name.clone(), Local, Continuous, Some(Initial::Calculated), None, Some(nominals[i]), d.clone(), Some(*unit), Slot::State(i));
+        push(
+            &mut vars,
+            name.clone(),
+            Local,
+            Continuous,
+            Some(Initial::Calculated),
+            None,
+            Some(nominals[i]),
+            d.clone(),
+            Some(*unit),
+            Slot::State(i),
+        );
     }
     for (i, (name, _, dunit, d)) in states.iter().enumerate() {
-        push(&mut vars, format!("der({name})"), Local, Continuous, Some(Initial::Calculated), None, None, format!("derivative of {d}"), Some(*dunit), Slot::Derivative(i));
+        push(
+            &mut vars,
+            format!("der({name})"),
+            Local,
+            Continuous,
+            Some(Initial::Calculated),
+            None,
+            None,
+            format!("derivative of {d}"),
+            Some(*dunit),
+            Slot::Derivative(i),
+        );
     }
     // Start values of the states, in state order: `R0[1]`, `theta0[1]`, ...
     for (i, (name, unit, _, d)) in states.iter().enumerate() {
         let (base, rest) = name.split_once('[').unwrap_or((name.as_str(), ""));
         let start = if i == 3 { 1.0 } else { 0.0 };
-        push(&mut vars, format!("{base}0[{rest}"), Parameter, Fixed, Some(Initial::Exact), Some(start), None, format!("initial {d}"), Some(*unit), Slot::Parameter(i));
+        push(
+            &mut vars,
+            format!("{base}0[{rest}"),
+            Parameter,
+            Fixed,
+            Some(Initial::Exact),
+            Some(start),
+            None,
+            format!("initial {d}"),
+            Some(*unit),
+            Slot::Parameter(i),
+        );
     }
     let g = [0.0, 0.0, -9.81];
     let g_note = if gravity_on { "" } else { " (ignored: the body was reduced without the gravity effect)" };
     for i in 0..3 {
-        push(&mut vars, idx("g", i), Parameter, Fixed, Some(Initial::Exact), Some(g[i]), None, format!("gravity, global axis {}{g_note}", i + 1), Some("m/s2"), Slot::Parameter(l.p_gravity() + i));
+        push(
+            &mut vars,
+            idx("g", i),
+            Parameter,
+            Fixed,
+            Some(Initial::Exact),
+            Some(g[i]),
+            None,
+            format!("gravity, global axis {}{g_note}", i + 1),
+            Some("m/s2"),
+            Slot::Parameter(l.p_gravity() + i),
+        );
     }
-    push(&mut vars, "solver.step".into(), Parameter, Fixed, Some(Initial::Exact), Some(1e-3), None, "Co-Simulation: internal step of the implicit integrator (SDIRK2), s".into(), Some("s"), Slot::Parameter(l.p_step()));
+    push(
+        &mut vars,
+        "solver.step".into(),
+        Parameter,
+        Fixed,
+        Some(Initial::Exact),
+        Some(1e-3),
+        None,
+        "Co-Simulation: internal step of the implicit integrator (SDIRK2), s".into(),
+        Some("s"),
+        Slot::Parameter(l.p_step()),
+    );
     for k in 0..l.n_markers {
         for i in 0..3 {
-            push(&mut vars, format!("marker[{}].force[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("force on marker {}, global axis {}", k + 1, i + 1), Some("N"), Slot::Input(INPUTS_PER_MARKER * k + i));
+            push(
+                &mut vars,
+                format!("marker[{}].force[{}]", k + 1, i + 1),
+                Input,
+                Continuous,
+                None,
+                Some(0.0),
+                None,
+                format!("force on marker {}, global axis {}", k + 1, i + 1),
+                Some("N"),
+                Slot::Input(INPUTS_PER_MARKER * k + i),
+            );
         }
         for i in 0..3 {
-            push(&mut vars, format!("marker[{}].moment[{}]", k + 1, i + 1), Input, Continuous, None, Some(0.0), None, format!("moment on marker {}, global axis {}", k + 1, i + 1), Some("N.m"), Slot::Input(INPUTS_PER_MARKER * k + 3 + i));
+            push(
+                &mut vars,
+                format!("marker[{}].moment[{}]", k + 1, i + 1),
+                Input,
+                Continuous,
+                None,
+                Some(0.0),
+                None,
+                format!("moment on marker {}, global axis {}", k + 1, i + 1),
+                Some("N.m"),
+                Slot::Input(INPUTS_PER_MARKER * k + 3 + i),
+            );
         }
     }
     let t_ref = rb.material.reference_temperature;
     for (j, p) in rb.patches.iter().enumerate() {
         let (what, start, unit, desc) = match p.kind {
-            PatchKind::Temperature => ("temperature", t_ref, "K", format!("prescribed temperature of patch `{}` (absolute)", p.name)),
+            PatchKind::Temperature => {
+                ("temperature", t_ref, "K", format!("prescribed temperature of patch `{}` (absolute)", p.name))
+            }
             PatchKind::HeatFlux => ("flux", 0.0, "W/m2", format!("heat flux into patch `{}`", p.name)),
-            PatchKind::Convection => ("ambient", t_ref, "K", format!("ambient temperature of the convection on patch `{}` (absolute)", p.name)),
+            PatchKind::Convection => (
+                "ambient",
+                t_ref,
+                "K",
+                format!("ambient temperature of the convection on patch `{}` (absolute)", p.name),
+            ),
         };
-        push(&mut vars, format!("patch.{}.{what}", p.name), Input, Continuous, None, Some(start), None, desc, Some(unit), Slot::Input(l.u_patch0() + j));
+        push(
+            &mut vars,
+            format!("patch.{}.{what}", p.name),
+            Input,
+            Continuous,
+            None,
+            Some(start),
+            None,
+            desc,
+            Some(unit),
+            Slot::Input(l.u_patch0() + j),
+        );
     }
     for k in 0..l.n_markers {
         let o = OUTPUTS_PER_MARKER * k;
         let m = k + 1;
         let out = |vars: &mut Vec<Variable>, name: String, desc: String, unit, j| {
-            push(vars, name, Output, Continuous, Some(Initial::Calculated), None, None, desc, Some(unit), Slot::Output(o + j));
+            push(
+                vars,
+                name,
+                Output,
+                Continuous,
+                Some(Initial::Calculated),
+                None,
+                None,
+                desc,
+                Some(unit),
+                Slot::Output(o + j),
+            );
         };
         for i in 0..3 {
-            out(&mut vars, format!("marker[{m}].position[{}]", i + 1), format!("position of marker {m}, global axis {}", i + 1), "m", i);
+            out(
+                &mut vars,
+                format!("marker[{m}].position[{}]", i + 1),
+                format!("position of marker {m}, global axis {}", i + 1),
+                "m",
+                i,
+            );
         }
         for i in 0..3 {
-            out(&mut vars, format!("marker[{m}].velocity[{}]", i + 1), format!("velocity of marker {m}, global axis {}", i + 1), "m/s", 3 + i);
+            out(
+                &mut vars,
+                format!("marker[{m}].velocity[{}]", i + 1),
+                format!("velocity of marker {m}, global axis {}", i + 1),
+                "m/s",
+                3 + i,
+            );
         }
         for i in 0..3 {
             for j in 0..3 {
-                out(&mut vars, format!("marker[{m}].rotation[{},{}]", i + 1, j + 1), format!("rotation matrix marker {m} → global, row {} column {}", i + 1, j + 1), "1", 6 + 3 * i + j);
+                out(
+                    &mut vars,
+                    format!("marker[{m}].rotation[{},{}]", i + 1, j + 1),
+                    format!("rotation matrix marker {m} → global, row {} column {}", i + 1, j + 1),
+                    "1",
+                    6 + 3 * i + j,
+                );
             }
         }
         for i in 0..3 {
-            out(&mut vars, format!("marker[{m}].angular_velocity[{}]", i + 1), format!("angular velocity of marker {m}, global axis {}", i + 1), "rad/s", 15 + i);
+            out(
+                &mut vars,
+                format!("marker[{m}].angular_velocity[{}]", i + 1),
+                format!("angular velocity of marker {m}, global axis {}", i + 1),
+                "rad/s",
+                15 + i,
+            );
         }
     }
     let o = l.o_body0();
     let body_out = |vars: &mut Vec<Variable>, name: &str, desc: &str, unit, j| {
-        push(vars, name.into(), Output, Continuous, Some(Initial::Calculated), None, None, desc.into(), Some(unit), Slot::Output(o + j));
+        push(
+            vars,
+            name.into(),
+            Output,
+            Continuous,
+            Some(Initial::Calculated),
+            None,
+            None,
+            desc.into(),
+            Some(unit),
+            Slot::Output(o + j),
+        );
     };
-    body_out(&mut vars, "body.midspan_deflection[1]", "mid-span deflection relative to the chord of the first two interfaces, body y", "m", 0);
-    body_out(&mut vars, "body.midspan_deflection[2]", "mid-span deflection relative to the chord of the first two interfaces, body z", "m", 1);
+    body_out(
+        &mut vars,
+        "body.midspan_deflection[1]",
+        "mid-span deflection relative to the chord of the first two interfaces, body y",
+        "m",
+        0,
+    );
+    body_out(
+        &mut vars,
+        "body.midspan_deflection[2]",
+        "mid-span deflection relative to the chord of the first two interfaces, body z",
+        "m",
+        1,
+    );
     body_out(&mut vars, "body.elongation", "change of the distance between the first two interfaces", "m", 2);
     body_out(&mut vars, "body.T_max", "maximum nodal temperature", "K", 3);
     body_out(&mut vars, "body.T_mean", "heat-capacity-weighted mean temperature", "K", 4);

@@ -69,17 +69,19 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
         env!("CARGO_PKG_VERSION")
     );
     let caps = r#"canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true""#;
-    let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" completedIntegratorStepNotNeeded="true" {caps}/>"#);
-    let _ = writeln!(w, r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" {caps}/>"#);
+    let _ = writeln!(
+        w,
+        r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" completedIntegratorStepNotNeeded="true" {caps}/>"#
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" {caps}/>"#
+    );
     common_elements(w, model);
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
         let (causality, variability, initial) = (causality(v), variability(v), initial(v));
-        let _ = writeln!(
-            w,
-            r#"    <!-- index {} -->"#,
-            i + 1
-        );
+        let _ = writeln!(w, r#"    <!-- index {} -->"#, i + 1);
         let _ = writeln!(
             w,
             r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{causality}" variability="{variability}"{initial}>"#,
@@ -116,7 +118,8 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let s = structure(model);
     let outputs: Vec<(usize, String)> = s.outputs.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
     let derivatives: Vec<(usize, String)> = s.derivatives.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
-    let mut initial_unknowns: Vec<(usize, String)> = s.initial_unknowns.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
+    let mut initial_unknowns: Vec<(usize, String)> =
+        s.initial_unknowns.iter().map(|(u, d)| (index_of(*u), deps_attr(d))).collect();
     initial_unknowns.sort();
     let _ = writeln!(w, "  <ModelStructure>");
     for (tag, list) in [("Outputs", &outputs), ("Derivatives", &derivatives), ("InitialUnknowns", &initial_unknowns)] {
@@ -149,10 +152,17 @@ fn common_elements(w: &mut String, model: &Model) {
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
     let _ = writeln!(w, "  <LogCategories>");
-    let _ = writeln!(w, r#"    <Category name="logStatusError" description="Errors: illegal calls, bad arguments, failed evaluations"/>"#);
-    let _ = writeln!(w, r#"    <Category name="logCalls" description="Every FMI function call (when debug logging is on)"/>"#);
+    let _ = writeln!(
+        w,
+        r#"    <Category name="logStatusError" description="Errors: illegal calls, bad arguments, failed evaluations"/>"#
+    );
+    let _ = writeln!(
+        w,
+        r#"    <Category name="logCalls" description="Every FMI function call (when debug logging is on)"/>"#
+    );
     let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="1" stepSize="{}"/>"#, real(model.internal_step()));
+    let _ =
+        writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="1" stepSize="{}"/>"#, real(model.internal_step()));
 }
 
 /// The unknowns of the ModelStructure and what each depends on, as scalar slots: outputs and
@@ -170,7 +180,9 @@ pub(crate) fn structure(model: &Model) -> Structure {
         let mut out = Vec::new();
         for d in deps {
             match *d {
-                Dep::State(s) if initial => out.extend(model.start_parameters_of_state(s).into_iter().map(Slot::Parameter)),
+                Dep::State(s) if initial => {
+                    out.extend(model.start_parameters_of_state(s).into_iter().map(Slot::Parameter))
+                }
                 Dep::State(s) => out.push(Slot::State(s)),
                 Dep::Input(u) => out.push(Slot::Input(u)),
                 Dep::Parameter(p) if initial => out.push(Slot::Parameter(p)),
@@ -251,7 +263,10 @@ pub fn model_description_3(model: &Model, token: &str, name: &str, description: 
     );
     let caps = r#"canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="true""#;
     let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" {caps}/>"#);
-    let _ = writeln!(w, r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" {caps} canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>"#);
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" {caps} canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>"#
+    );
     common_elements(w, model);
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
@@ -316,7 +331,9 @@ pub fn model_description_3(model: &Model, token: &str, name: &str, description: 
         out
     };
     let _ = writeln!(w, "  <ModelStructure>");
-    for (tag, list) in [("Output", &s.outputs), ("ContinuousStateDerivative", &s.derivatives), ("InitialUnknown", &s.initial_unknowns)] {
+    for (tag, list) in
+        [("Output", &s.outputs), ("ContinuousStateDerivative", &s.derivatives), ("InitialUnknown", &s.initial_unknowns)]
+    {
         let mut entries = merged(list);
         entries.sort_by_key(|e| e.0);
         for (vr, deps) in entries {
@@ -338,7 +355,12 @@ fn array_description(elems: &[Variable]) -> String {
     }
     let mut prefix: &str = first;
     for e in &elems[1..] {
-        let n = prefix.char_indices().zip(e.description.chars()).take_while(|((_, a), b)| a == b).last().map_or(0, |((i, c), _)| i + c.len_utf8());
+        let n = prefix
+            .char_indices()
+            .zip(e.description.chars())
+            .take_while(|((_, a), b)| a == b)
+            .last()
+            .map_or(0, |((i, c), _)| i + c.len_utf8());
         prefix = &prefix[..n];
     }
     let trim = |s: &str| s.trim_end_matches(|c: char| c.is_whitespace() || ",_([".contains(c)).to_string();

@@ -13,7 +13,10 @@
 
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals, clippy::missing_safety_doc)]
 
-use super::instance::{self, ALL, Api, CONT, ERR, EVENT, FAILED, GETTABLE, INIT, INST, Instance, SETTABLE, STEP, State, TERM, Version, check_nx, out_ptr, slice, slice_mut};
+use super::instance::{
+    self, ALL, Api, CONT, ERR, EVENT, FAILED, GETTABLE, INIT, INST, Instance, SETTABLE, STEP, State, TERM, Version,
+    check_nx, out_ptr, slice, slice_mut,
+};
 use libc::{c_char, c_double, c_int, c_uint, c_void, size_t};
 use std::ffi::{CStr, CString};
 use std::path::PathBuf;
@@ -84,7 +87,6 @@ pub struct fmi2EventInfo {
     pub nextEventTime: fmi2Real,
 }
 
-
 /// The local directory of a resource location URI (`file:///dir`, `file:/dir`,
 /// `file://localhost/dir`, or a plain path), percent-decoded.
 pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
@@ -122,12 +124,19 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
         out.push(bytes[i]);
         i += 1;
     }
-    String::from_utf8(out).map(PathBuf::from).map_err(|_| format!("resource location {uri:?}: not UTF-8 after decoding"))
+    String::from_utf8(out)
+        .map(PathBuf::from)
+        .map_err(|_| format!("resource location {uri:?}: not UTF-8 after decoding"))
 }
 
-
 /// The instance frame ([`instance::entry`]) for an FMI 2 function.
-fn entry(c: fmi2Component, func: &'static str, api: Api, allowed: u32, body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
+fn entry(
+    c: fmi2Component,
+    func: &'static str,
+    api: Api,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>,
+) -> fmi2Status {
     instance::entry(c, Version::Fmi2, func, api, allowed, body)
 }
 
@@ -146,7 +155,12 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: size_t, categories: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: size_t,
+    categories: *const fmi2String,
+) -> fmi2Status {
     entry(c, "fmi2SetDebugLogging", Api::Both, ALL, |inst| {
         instance::check_categories(unsafe { slice(categories, nCategories, "categories") }?)?;
         inst.logging_on = loggingOn != fmi2False;
@@ -186,7 +200,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         other => {
             let name = instance::c_str_arg(instanceName, "instanceName").unwrap_or_else(|_| "?".into());
             let cname = CString::new(name).unwrap_or_default();
-            log(&cname, fmi2Error, c"logStatusError", &format!("fmi2Instantiate: fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+            log(
+                &cname,
+                fmi2Error,
+                c"logStatusError",
+                &format!("fmi2Instantiate: fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"),
+            );
             return std::ptr::null_mut();
         }
     };
@@ -199,7 +218,14 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
     entry(c, "fmi2SetupExperiment", Api::Both, INST, |inst| {
         let tol = (toleranceDefined != fmi2False).then_some(tolerance);
         let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
@@ -248,7 +274,12 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 // ---------------------------------------------------------------------------------------
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     entry(c, "fmi2GetReal", Api::Both, GETTABLE, |inst| {
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
         let out = unsafe { slice_mut(value, nvr, "value") }?;
@@ -263,7 +294,12 @@ fn no_variables_of_type(type_name: &str, vr: *const fmi2ValueReference, nvr: siz
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     entry(c, "fmi2GetInteger", Api::Both, GETTABLE, |_| {
         unsafe { slice_mut(value, nvr, "value") }?;
         no_variables_of_type("Integer", vr, nvr)
@@ -271,7 +307,12 @@ pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     entry(c, "fmi2GetBoolean", Api::Both, GETTABLE, |_| {
         unsafe { slice_mut(value, nvr, "value") }?;
         no_variables_of_type("Boolean", vr, nvr)
@@ -279,7 +320,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2String,
+) -> fmi2Status {
     entry(c, "fmi2GetString", Api::Both, GETTABLE, |_| {
         unsafe { slice_mut(value, nvr, "value") }?;
         no_variables_of_type("String", vr, nvr)
@@ -287,7 +333,12 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> fmi2Status {
     entry(c, "fmi2SetReal", Api::Both, SETTABLE, |inst| {
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
         let vals = unsafe { slice(value, nvr, "value") }?;
@@ -297,7 +348,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     entry(c, "fmi2SetInteger", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("Integer", vr, nvr)
@@ -305,7 +361,12 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     entry(c, "fmi2SetBoolean", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("Boolean", vr, nvr)
@@ -313,7 +374,12 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2String,
+) -> fmi2Status {
     entry(c, "fmi2SetString", Api::Both, SETTABLE, |_| {
         unsafe { slice(value, nvr, "value") }?;
         no_variables_of_type("String", vr, nvr)
@@ -349,7 +415,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut size_t) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut size_t,
+) -> fmi2Status {
     entry(c, "fmi2SerializedFMUstateSize", Api::Both, ALL, |_| {
         *unsafe { out_ptr(size, "size") }? = unsafe { instance::serialized_size(FMUstate) }?;
         Ok(fmi2OK)
@@ -357,7 +427,12 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: 
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: size_t) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: size_t,
+) -> fmi2Status {
     entry(c, "fmi2SerializeFMUstate", Api::Both, ALL, |_| {
         unsafe { instance::serialize(FMUstate, serializedState as *mut u8, size) }?;
         Ok(fmi2OK)
@@ -365,7 +440,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2F
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: size_t, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: size_t,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     entry(c, "fmi2DeSerializeFMUstate", Api::Both, ALL, |inst| {
         unsafe { instance::deserialize(inst, serializedState as *const u8, size, FMUstate) }?;
         Ok(fmi2OK)
@@ -430,7 +510,12 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2St
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
     entry(c, "fmi2CompletedIntegratorStep", Api::ModelExchange, CONT, |_| {
         let enter = unsafe { out_ptr(enterEventMode, "enterEventMode") }?;
@@ -473,7 +558,11 @@ pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut 
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: size_t) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: size_t,
+) -> fmi2Status {
     entry(c, "fmi2GetEventIndicators", Api::ModelExchange, INIT | EVENT | CONT | TERM | ERR, |_| {
         let _ = eventIndicators;
         if ni != 0 {
@@ -494,7 +583,11 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2R
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: size_t) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
     entry(c, "fmi2GetNominalsOfContinuousStates", Api::ModelExchange, INST | INIT | EVENT | CONT | TERM | ERR, |inst| {
         check_nx(inst, nx)?;
         let out = unsafe { slice_mut(x_nominal, nx, "x_nominal") }?;
@@ -508,7 +601,13 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_n
 // ---------------------------------------------------------------------------------------
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
     let _ = (vr, nvr, order, value);
     entry(c, "fmi2SetRealInputDerivatives", Api::CoSimulation, ALL, |_| {
         Err("not supported: inputs are held constant over a step (canInterpolateInputs = false)".into())
@@ -516,7 +615,13 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *cons
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     let _ = (vr, nvr, order, value);
     entry(c, "fmi2GetRealOutputDerivatives", Api::CoSimulation, ALL, |_| {
         Err("not supported (maxOutputDerivativeOrder = 0)".into())
@@ -524,9 +629,16 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *con
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    entry(c, "fmi2DoStep", Api::CoSimulation, STEP, |inst| instance::do_step(inst, "fmi2DoStep", currentCommunicationPoint, communicationStepSize))
+    entry(c, "fmi2DoStep", Api::CoSimulation, STEP, |inst| {
+        instance::do_step(inst, "fmi2DoStep", currentCommunicationPoint, communicationStepSize)
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -567,13 +679,23 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     let _ = value;
-    entry(c, "fmi2GetIntegerStatus", Api::CoSimulation, STATUS_STATES, |_| Err(format!("status kind {s} has no Integer value")))
+    entry(c, "fmi2GetIntegerStatus", Api::CoSimulation, STATUS_STATES, |_| {
+        Err(format!("status kind {s} has no Integer value"))
+    })
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     entry(c, "fmi2GetBooleanStatus", Api::CoSimulation, STATUS_STATES, |_| {
         let out = unsafe { out_ptr(value, "value") }?;
         match s {
@@ -587,7 +709,11 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     let _ = value;
     entry(c, "fmi2GetStringStatus", Api::CoSimulation, STATUS_STATES, |_| {
         Err(format!("status kind {s}: no pending step, so no pending status string"))

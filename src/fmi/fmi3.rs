@@ -14,7 +14,10 @@
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals, clippy::missing_safety_doc)]
 
 use super::arrays::{Arrays, Element};
-use super::instance::{self, ALL, Api, CONT, ERR, EVENT, FAILED, GETTABLE, INIT, INST, Instance, SETTABLE, STEP, State, TERM, Version, check_nx, out_ptr, slice, slice_mut};
+use super::instance::{
+    self, ALL, Api, CONT, ERR, EVENT, FAILED, GETTABLE, INIT, INST, Instance, SETTABLE, STEP, State, TERM, Version,
+    check_nx, out_ptr, slice, slice_mut,
+};
 use libc::{c_char, c_double, c_float, c_int, c_uint, c_void, size_t};
 use std::ffi::{CStr, CString};
 
@@ -58,17 +61,33 @@ pub const fmi3Fatal: fmi3Status = 4;
 pub const fmi3Dependent: fmi3DependencyKind = 5;
 
 /// The FMI 3 logger (not variadic): environment, status, category, message.
-pub type fmi3LogMessageCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
+pub type fmi3LogMessageCallback =
+    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
 /// Co-Simulation intermediate update callback (not used: the unit never calls back).
 pub type fmi3IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Float64, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, *mut fmi3Boolean, *mut fmi3Float64),
+    unsafe extern "C" fn(
+        fmi3InstanceEnvironment,
+        fmi3Float64,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Float64,
+    ),
 >;
 pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 /// The instance frame ([`instance::entry`]) for an FMI 3 function.
-fn entry(c: fmi3Instance, func: &'static str, api: Api, allowed: u32, body: impl FnOnce(&mut Instance) -> Result<fmi3Status, String>) -> fmi3Status {
+fn entry(
+    c: fmi3Instance,
+    func: &'static str,
+    api: Api,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance) -> Result<fmi3Status, String>,
+) -> fmi3Status {
     instance::entry(c, Version::Fmi3, func, api, allowed, body)
 }
 
@@ -96,7 +115,12 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetDebugLogging(instance: fmi3Instance, loggingOn: fmi3Boolean, nCategories: size_t, categories: *const fmi3String) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetDebugLogging(
+    instance: fmi3Instance,
+    loggingOn: fmi3Boolean,
+    nCategories: size_t,
+    categories: *const fmi3String,
+) -> fmi3Status {
     entry(instance, "fmi3SetDebugLogging", Api::Both, ALL, |inst| {
         instance::check_categories(unsafe { slice(categories, nCategories, "categories") }?)?;
         inst.logging_on = loggingOn;
@@ -116,7 +140,15 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 ) -> fmi3Instance {
     let _ = visible;
     let resources = instance::resource_dir(resourcePath);
-    instance::instantiate(Version::Fmi3, instanceName, instantiationToken, resources, false, loggingOn, log_fn(instanceEnvironment, logMessage))
+    instance::instantiate(
+        Version::Fmi3,
+        instanceName,
+        instantiationToken,
+        resources,
+        false,
+        loggingOn,
+        log_fn(instanceEnvironment, logMessage),
+    )
 }
 
 #[unsafe(no_mangle)]
@@ -163,7 +195,16 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     lockPreemption: fmi3LockPreemptionCallback,
     unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    let _ = (instanceName, instantiationToken, resourcePath, visible, loggingOn, clockUpdate, lockPreemption, unlockPreemption);
+    let _ = (
+        instanceName,
+        instantiationToken,
+        resourcePath,
+        visible,
+        loggingOn,
+        clockUpdate,
+        lockPreemption,
+        unlockPreemption,
+    );
     log_fn(instanceEnvironment, logMessage)(
         c"?",
         fmi3Error,
@@ -192,7 +233,12 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     stopTime: fmi3Float64,
 ) -> fmi3Status {
     entry(instance, "fmi3EnterInitializationMode", Api::Both, INST, |inst| {
-        instance::setup_experiment(inst, toleranceDefined.then_some(tolerance), startTime, stopTimeDefined.then_some(stopTime))?;
+        instance::setup_experiment(
+            inst,
+            toleranceDefined.then_some(tolerance),
+            startTime,
+            stopTimeDefined.then_some(stopTime),
+        )?;
         inst.model.apply_start_values();
         inst.state = State::InitializationMode;
         Ok(fmi3OK)
@@ -252,7 +298,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(
         if elements.len() != nValues {
             return Err(format!("nValues = {nValues}, but the value references hold {} values", elements.len()));
         }
-        let scalars: Vec<u32> = elements.iter().filter_map(|e| if let Element::Scalar(s) = e { Some(*s) } else { None }).collect();
+        let scalars: Vec<u32> =
+            elements.iter().filter_map(|e| if let Element::Scalar(s) = e { Some(*s) } else { None }).collect();
         let mut got = vec![0.0; scalars.len()];
         inst.model.get_reals(&scalars, &mut got)?;
         let mut it = got.into_iter();
@@ -277,7 +324,9 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     entry(instance, "fmi3SetFloat64", Api::Both, SETTABLE, |inst| {
         let vrs = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
         let vals = unsafe { slice(values, nValues, "values") }?;
-        let scalars = arrays(inst).scalars(vrs, nValues).map_err(|e| e.replace("not allowed here", "set by fmi3SetTime, not fmi3SetFloat64"))?;
+        let scalars = arrays(inst)
+            .scalars(vrs, nValues)
+            .map_err(|e| e.replace("not allowed here", "set by fmi3SetTime, not fmi3SetFloat64"))?;
         instance::set_reals(inst, &scalars, vals)?;
         Ok(fmi3OK)
     })
@@ -291,7 +340,15 @@ fn no_variables_of_type(type_name: &str, vrs: *const fmi3ValueReference, n: size
 
 /// A getter of a variable type the model does not have (written out per type, not by a
 /// macro, so that cbindgen declares each in the header).
-unsafe fn get_absent<T>(instance: fmi3Instance, func: &'static str, type_name: &'static str, vrs: *const fmi3ValueReference, n: size_t, values: *mut T, n_values: size_t) -> fmi3Status {
+unsafe fn get_absent<T>(
+    instance: fmi3Instance,
+    func: &'static str,
+    type_name: &'static str,
+    vrs: *const fmi3ValueReference,
+    n: size_t,
+    values: *mut T,
+    n_values: size_t,
+) -> fmi3Status {
     entry(instance, func, Api::Both, GETTABLE, |_| {
         unsafe { slice_mut(values, n_values, "values") }?;
         no_variables_of_type(type_name, vrs, n)
@@ -299,7 +356,15 @@ unsafe fn get_absent<T>(instance: fmi3Instance, func: &'static str, type_name: &
 }
 
 /// A setter of a variable type the model does not have.
-unsafe fn set_absent<T>(instance: fmi3Instance, func: &'static str, type_name: &'static str, vrs: *const fmi3ValueReference, n: size_t, values: *const T, n_values: size_t) -> fmi3Status {
+unsafe fn set_absent<T>(
+    instance: fmi3Instance,
+    func: &'static str,
+    type_name: &'static str,
+    vrs: *const fmi3ValueReference,
+    n: size_t,
+    values: *const T,
+    n_values: size_t,
+) -> fmi3Status {
     entry(instance, func, Api::Both, SETTABLE, |_| {
         unsafe { slice(values, n_values, "values") }?;
         no_variables_of_type(type_name, vrs, n)
@@ -307,112 +372,244 @@ unsafe fn set_absent<T>(instance: fmi3Instance, func: &'static str, type_name: &
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetFloat32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Float32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetFloat32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Float32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetFloat32", "Float32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetFloat32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Float32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetFloat32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Float32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetFloat32", "Float32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetInt8(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Int8, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Int8,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetInt8", "Int8", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetInt8(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Int8, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Int8,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetInt8", "Int8", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetUInt8(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3UInt8, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetUInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3UInt8,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetUInt8", "UInt8", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetUInt8(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3UInt8, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetUInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3UInt8,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetUInt8", "UInt8", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetInt16(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Int16, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Int16,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetInt16", "Int16", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetInt16(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Int16, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Int16,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetInt16", "Int16", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetUInt16(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3UInt16, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetUInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3UInt16,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetUInt16", "UInt16", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetUInt16(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3UInt16, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetUInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3UInt16,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetUInt16", "UInt16", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetInt32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Int32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Int32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetInt32", "Int32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetInt32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Int32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Int32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetInt32", "Int32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetUInt32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3UInt32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetUInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3UInt32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetUInt32", "UInt32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetUInt32(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3UInt32, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetUInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3UInt32,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetUInt32", "UInt32", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetInt64(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Int64, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Int64,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetInt64", "Int64", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetInt64(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Int64, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Int64,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetInt64", "Int64", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetUInt64(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3UInt64, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetUInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3UInt64,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetUInt64", "UInt64", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetUInt64(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3UInt64, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetUInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3UInt64,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetUInt64", "UInt64", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetBoolean(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Boolean, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetBoolean(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Boolean,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetBoolean", "Boolean", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetBoolean(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Boolean, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetBoolean(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Boolean,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetBoolean", "Boolean", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetString(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3String, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetString(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3String,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { get_absent(instance, "fmi3GetString", "String", valueReferences, nValueReferences, values, nValues) }
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetString(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3String, nValues: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetString(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3String,
+    nValues: size_t,
+) -> fmi3Status {
     unsafe { set_absent(instance, "fmi3SetString", "String", valueReferences, nValueReferences, values, nValues) }
 }
 
@@ -449,7 +646,12 @@ pub unsafe extern "C" fn fmi3SetBinary(
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetClock(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *mut fmi3Clock) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Clock,
+) -> fmi3Status {
     entry(instance, "fmi3GetClock", Api::Both, GETTABLE, |_| {
         unsafe { slice_mut(values, nValueReferences, "values") }?;
         no_variables_of_type("Clock", valueReferences, nValueReferences)
@@ -457,7 +659,12 @@ pub unsafe extern "C" fn fmi3GetClock(instance: fmi3Instance, valueReferences: *
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetClock(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, values: *const fmi3Clock) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *const fmi3Clock,
+) -> fmi3Status {
     entry(instance, "fmi3SetClock", Api::Both, SETTABLE, |_| {
         unsafe { slice(values, nValueReferences, "values") }?;
         no_variables_of_type("Clock", valueReferences, nValueReferences)
@@ -473,7 +680,9 @@ pub unsafe extern "C" fn fmi3SetClock(instance: fmi3Instance, valueReferences: *
 /// are 1-based, 0 for a scalar.
 fn dependencies(inst: &Instance, dependent: fmi3ValueReference) -> Result<Vec<(usize, u32, usize)>, String> {
     let a = arrays(inst);
-    let var = a.get(dependent).ok_or_else(|| format!("unknown value reference {dependent} (or time, which depends on nothing)"))?;
+    let var = a
+        .get(dependent)
+        .ok_or_else(|| format!("unknown value reference {dependent} (or time, which depends on nothing)"))?;
     let model = &inst.model;
     let element = |scalar: u32| -> (u32, usize) {
         match a.containing(scalar) {
@@ -506,7 +715,11 @@ fn dependencies(inst: &Instance, dependent: fmi3ValueReference) -> Result<Vec<(u
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(instance: fmi3Instance, valueReference: fmi3ValueReference, nDependencies: *mut size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: fmi3Instance,
+    valueReference: fmi3ValueReference,
+    nDependencies: *mut size_t,
+) -> fmi3Status {
     entry(instance, "fmi3GetNumberOfVariableDependencies", Api::Both, ALL & !INST, |inst| {
         *unsafe { out_ptr(nDependencies, "nDependencies") }? = dependencies(inst, valueReference)?.len();
         Ok(fmi3OK)
@@ -526,7 +739,10 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     entry(instance, "fmi3GetVariableDependencies", Api::Both, ALL & !INST, |inst| {
         let deps = dependencies(inst, dependent)?;
         if deps.len() != nDependencies {
-            return Err(format!("nDependencies = {nDependencies}, but the variable has {} (fmi3GetNumberOfVariableDependencies)", deps.len()));
+            return Err(format!(
+                "nDependencies = {nDependencies}, but the variable has {} (fmi3GetNumberOfVariableDependencies)",
+                deps.len()
+            ));
         }
         let own = unsafe { slice_mut(elementIndicesOfDependent, nDependencies, "elementIndicesOfDependent") }?;
         let ind = unsafe { slice_mut(independents, nDependencies, "independents") }?;
@@ -571,7 +787,11 @@ pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(instance: fmi3Instance, FMUState: fmi3FMUState, size: *mut size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    size: *mut size_t,
+) -> fmi3Status {
     entry(instance, "fmi3SerializedFMUStateSize", Api::Both, ALL, |_| {
         *unsafe { out_ptr(size, "size") }? = unsafe { instance::serialized_size(FMUState) }?;
         Ok(fmi3OK)
@@ -579,7 +799,12 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(instance: fmi3Instance, FMUS
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SerializeFMUState(instance: fmi3Instance, FMUState: fmi3FMUState, serializedState: *mut fmi3Byte, size: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    serializedState: *mut fmi3Byte,
+    size: size_t,
+) -> fmi3Status {
     entry(instance, "fmi3SerializeFMUState", Api::Both, ALL, |_| {
         unsafe { instance::serialize(FMUState, serializedState, size) }?;
         Ok(fmi3OK)
@@ -587,7 +812,12 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(instance: fmi3Instance, FMUState:
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(instance: fmi3Instance, serializedState: *const fmi3Byte, size: size_t, FMUState: *mut fmi3FMUState) -> fmi3Status {
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: fmi3Instance,
+    serializedState: *const fmi3Byte,
+    size: size_t,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
     entry(instance, "fmi3DeserializeFMUState", Api::Both, ALL, |inst| {
         unsafe { instance::deserialize(inst, serializedState, size, FMUState) }?;
         Ok(fmi3OK)
@@ -674,7 +904,9 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    entry(instance, "fmi3EnterConfigurationMode", Api::Both, ALL, |_| Err("the model has no structural parameters, so no configuration mode".into()))
+    entry(instance, "fmi3EnterConfigurationMode", Api::Both, ALL, |_| {
+        Err("the model has no structural parameters, so no configuration mode".into())
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -688,49 +920,95 @@ fn no_clocks(instance: fmi3Instance, func: &'static str, vrs: *const fmi3ValueRe
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetIntervalDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetIntervalDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    intervals: *mut fmi3Float64,
+    qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
     let _ = (intervals, qualifiers);
     no_clocks(instance, "fmi3GetIntervalDecimal", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetIntervalFraction(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64, qualifiers: *mut fmi3IntervalQualifier) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetIntervalFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    counters: *mut fmi3UInt64,
+    resolutions: *mut fmi3UInt64,
+    qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
     let _ = (counters, resolutions, qualifiers);
     no_clocks(instance, "fmi3GetIntervalFraction", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetShiftDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, shifts: *mut fmi3Float64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetShiftDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    shifts: *mut fmi3Float64,
+) -> fmi3Status {
     let _ = shifts;
     no_clocks(instance, "fmi3GetShiftDecimal", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetShiftFraction(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetShiftFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    counters: *mut fmi3UInt64,
+    resolutions: *mut fmi3UInt64,
+) -> fmi3Status {
     let _ = (counters, resolutions);
     no_clocks(instance, "fmi3GetShiftFraction", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetIntervalDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, intervals: *const fmi3Float64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetIntervalDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    intervals: *const fmi3Float64,
+) -> fmi3Status {
     let _ = intervals;
     no_clocks(instance, "fmi3SetIntervalDecimal", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetIntervalFraction(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetIntervalFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    counters: *const fmi3UInt64,
+    resolutions: *const fmi3UInt64,
+) -> fmi3Status {
     let _ = (counters, resolutions);
     no_clocks(instance, "fmi3SetIntervalFraction", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetShiftDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, shifts: *const fmi3Float64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetShiftDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    shifts: *const fmi3Float64,
+) -> fmi3Status {
     let _ = shifts;
     no_clocks(instance, "fmi3SetShiftDecimal", valueReferences, nValueReferences)
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetShiftFraction(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: size_t, counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetShiftFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    counters: *const fmi3UInt64,
+    resolutions: *const fmi3UInt64,
+) -> fmi3Status {
     let _ = (counters, resolutions);
     no_clocks(instance, "fmi3SetShiftFraction", valueReferences, nValueReferences)
 }
@@ -807,7 +1085,11 @@ pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) 
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: size_t,
+) -> fmi3Status {
     entry(instance, "fmi3SetContinuousStates", Api::ModelExchange, CONT, |inst| {
         check_nx(inst, nContinuousStates)?;
         inst.model.set_states(unsafe { slice(continuousStates, nContinuousStates, "continuousStates") }?)?;
@@ -816,7 +1098,11 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(instance: fmi3Instance, continu
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nContinuousStates: size_t,
+) -> fmi3Status {
     entry(instance, "fmi3GetContinuousStateDerivatives", Api::ModelExchange, INIT | EVENT | CONT | TERM | ERR, |inst| {
         check_nx(inst, nContinuousStates)?;
         inst.model.derivatives(unsafe { slice_mut(derivatives, nContinuousStates, "derivatives") }?)?;
@@ -825,7 +1111,11 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: fmi3Instanc
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    eventIndicators: *mut fmi3Float64,
+    nEventIndicators: size_t,
+) -> fmi3Status {
     let _ = eventIndicators;
     entry(instance, "fmi3GetEventIndicators", Api::ModelExchange, INIT | EVENT | CONT | TERM | ERR, |_| {
         if nEventIndicators != 0 {
@@ -836,25 +1126,43 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(instance: fmi3Instance, eventInd
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *mut fmi3Float64,
+    nContinuousStates: size_t,
+) -> fmi3Status {
     entry(instance, "fmi3GetContinuousStates", Api::ModelExchange, INIT | EVENT | CONT | TERM | ERR, |inst| {
         check_nx(inst, nContinuousStates)?;
-        unsafe { slice_mut(continuousStates, nContinuousStates, "continuousStates") }?.copy_from_slice(inst.model.states());
+        unsafe { slice_mut(continuousStates, nContinuousStates, "continuousStates") }?
+            .copy_from_slice(inst.model.states());
         Ok(fmi3OK)
     })
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: size_t) -> fmi3Status {
-    entry(instance, "fmi3GetNominalsOfContinuousStates", Api::ModelExchange, INST | INIT | EVENT | CONT | TERM | ERR, |inst| {
-        check_nx(inst, nContinuousStates)?;
-        unsafe { slice_mut(nominals, nContinuousStates, "nominals") }?.copy_from_slice(inst.model.nominals());
-        Ok(fmi3OK)
-    })
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nContinuousStates: size_t,
+) -> fmi3Status {
+    entry(
+        instance,
+        "fmi3GetNominalsOfContinuousStates",
+        Api::ModelExchange,
+        INST | INIT | EVENT | CONT | TERM | ERR,
+        |inst| {
+            check_nx(inst, nContinuousStates)?;
+            unsafe { slice_mut(nominals, nContinuousStates, "nominals") }?.copy_from_slice(inst.model.nominals());
+            Ok(fmi3OK)
+        },
+    )
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    nEventIndicators: *mut size_t,
+) -> fmi3Status {
     entry(instance, "fmi3GetNumberOfEventIndicators", Api::ModelExchange, ALL, |_| {
         *unsafe { out_ptr(nEventIndicators, "nEventIndicators") }? = 0;
         Ok(fmi3OK)
@@ -862,7 +1170,10 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, 
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, nContinuousStates: *mut size_t) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    nContinuousStates: *mut size_t,
+) -> fmi3Status {
     entry(instance, "fmi3GetNumberOfContinuousStates", Api::ModelExchange, ALL, |inst| {
         *unsafe { out_ptr(nContinuousStates, "nContinuousStates") }? = inst.model.n_states();
         Ok(fmi3OK)
@@ -890,7 +1201,9 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     nValues: size_t,
 ) -> fmi3Status {
     let _ = (valueReferences, nValueReferences, orders, values, nValues);
-    entry(instance, "fmi3GetOutputDerivatives", Api::CoSimulation, ALL, |_| Err("not supported (maxOutputDerivativeOrder = 0)".into()))
+    entry(instance, "fmi3GetOutputDerivatives", Api::CoSimulation, ALL, |_| {
+        Err("not supported (maxOutputDerivativeOrder = 0)".into())
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -926,7 +1239,17 @@ pub unsafe extern "C" fn fmi3DoStep(
 // ---------------------------------------------------------------------------------------
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3ActivateModelPartition(instance: fmi3Instance, clockReference: fmi3ValueReference, activationTime: fmi3Float64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    clockReference: fmi3ValueReference,
+    activationTime: fmi3Float64,
+) -> fmi3Status {
     let _ = (clockReference, activationTime);
-    entry(instance, "fmi3ActivateModelPartition", Api::Both, ALL, |_| Err("Scheduled Execution is not supported".into()))
+    entry(
+        instance,
+        "fmi3ActivateModelPartition",
+        Api::Both,
+        ALL,
+        |_| Err("Scheduled Execution is not supported".into()),
+    )
 }

@@ -13,8 +13,8 @@
 //! one would be. With other FMUs only the format string is shown.
 
 use super::fmi2::{
-    fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2EventInfo, fmi2ModelExchange,
-    fmi2OK, fmi2Real, fmi2Status, fmi2String, fmi2Type, fmi2ValueReference, fmi2Warning,
+    fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2EventInfo, fmi2ModelExchange, fmi2OK, fmi2Real,
+    fmi2Status, fmi2String, fmi2Type, fmi2ValueReference, fmi2Warning,
 };
 use libc::{c_char, c_int, c_void, size_t};
 use std::collections::HashMap;
@@ -110,10 +110,12 @@ impl Description {
             }
         }
         let guid = guid.ok_or_else(|| err("no guid attribute".into()))?;
-        let model_identifier = ident.ok_or_else(|| err("no ModelExchange element (not a Model Exchange FMU)".into()))?;
+        let model_identifier =
+            ident.ok_or_else(|| err("no ModelExchange element (not a Model Exchange FMU)".into()))?;
         let mut state_names = Vec::new();
         for i in &derivative_indices {
-            let der = by_index.get(i.wrapping_sub(1)).ok_or_else(|| err(format!("derivative index {i} out of range")))?;
+            let der =
+                by_index.get(i.wrapping_sub(1)).ok_or_else(|| err(format!("derivative index {i} out of range")))?;
             let state = der
                 .strip_prefix("der(")
                 .and_then(|s| s.strip_suffix(')'))
@@ -129,8 +131,15 @@ impl Description {
     }
 }
 
-type FnInstantiate =
-    unsafe extern "C" fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, c_int, c_int) -> fmi2Component;
+type FnInstantiate = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    c_int,
+    c_int,
+) -> fmi2Component;
 type FnComponent = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
 type FnFree = unsafe extern "C" fn(fmi2Component);
 type FnSetup = unsafe extern "C" fn(fmi2Component, c_int, fmi2Real, fmi2Real, c_int, fmi2Real) -> fmi2Status;
@@ -212,7 +221,8 @@ impl ModelExchange {
     /// instantiate it for Model Exchange.
     pub fn instantiate(unzipped: &Path, instance_name: &str) -> Result<ModelExchange, HostError> {
         let description = Description::read(unzipped)?;
-        let library_path = unzipped.join("binaries").join("linux64").join(format!("{}.so", description.model_identifier));
+        let library_path =
+            unzipped.join("binaries").join("linux64").join(format!("{}.so", description.model_identifier));
         // SAFETY: loading an FMU library runs its initialisers; that is what an FMU is for.
         let library = unsafe { libloading::Library::new(&library_path) }
             .map_err(|source| HostError::Load { library: library_path.clone(), source })?;
@@ -248,7 +258,14 @@ impl ModelExchange {
         // module documentation.
         let logger_ptr = unsafe {
             std::mem::transmute::<
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char),
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    *const c_char,
+                ),
                 unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
             >(logger)
         };
@@ -260,7 +277,8 @@ impl ModelExchange {
             componentEnvironment: Arc::as_ptr(&log) as *mut c_void,
         });
         let file_err = |msg: String| HostError::File { path: unzipped.to_path_buf(), msg };
-        let abs = std::fs::canonicalize(unzipped.join("resources")).map_err(|e| file_err(format!("resources/: {e}")))?;
+        let abs =
+            std::fs::canonicalize(unzipped.join("resources")).map_err(|e| file_err(format!("resources/: {e}")))?;
         let location = CString::new(format!("file://{}", abs.display())).map_err(|e| file_err(e.to_string()))?;
         let name = CString::new(instance_name).map_err(|e| file_err(e.to_string()))?;
         let guid = CString::new(description.guid.clone()).map_err(|e| file_err(e.to_string()))?;
@@ -329,7 +347,11 @@ impl ModelExchange {
             let s = unsafe { (self.fns.new_discrete_states)(self.component, &mut info) };
             self.check("fmi2NewDiscreteStates", s)?;
             if info.terminateSimulation != 0 {
-                return Err(HostError::Call { call: "fmi2NewDiscreteStates (terminateSimulation)", status: s, log: self.log_tail() });
+                return Err(HostError::Call {
+                    call: "fmi2NewDiscreteStates (terminateSimulation)",
+                    status: s,
+                    log: self.log_tail(),
+                });
             }
         }
         let s = unsafe { (self.fns.enter_continuous_time_mode)(self.component) };
@@ -376,7 +398,11 @@ impl ModelExchange {
         let s = unsafe { (self.fns.completed_integrator_step)(self.component, 1, &mut event, &mut term) };
         self.check("fmi2CompletedIntegratorStep", s)?;
         if event != 0 || term != 0 {
-            return Err(HostError::Call { call: "fmi2CompletedIntegratorStep (event or terminate requested)", status: s, log: self.log_tail() });
+            return Err(HostError::Call {
+                call: "fmi2CompletedIntegratorStep (event or terminate requested)",
+                status: s,
+                log: self.log_tail(),
+            });
         }
         Ok(())
     }

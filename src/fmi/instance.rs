@@ -157,11 +157,15 @@ pub(crate) fn instantiate(
     logging_on: bool,
     log: LogFn,
 ) -> *mut c_void {
-    let func = format!("{}Instantiate{}", version.prefix(), match (version, co_simulation) {
-        (Version::Fmi2, _) => "",
-        (Version::Fmi3, false) => "ModelExchange",
-        (Version::Fmi3, true) => "CoSimulation",
-    });
+    let func = format!(
+        "{}Instantiate{}",
+        version.prefix(),
+        match (version, co_simulation) {
+            (Version::Fmi2, _) => "",
+            (Version::Fmi3, false) => "ModelExchange",
+            (Version::Fmi3, true) => "CoSimulation",
+        }
+    );
     let token_name = if version == Version::Fmi2 { "fmuGUID" } else { "instantiationToken" };
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<Box<Instance>, (CString, String)> {
         let name = c_str_arg(name, "instanceName").map_err(|e| (CString::from(c"?"), e))?;
@@ -171,7 +175,10 @@ pub(crate) fn instantiate(
         let dir = resources.map_err(err)?;
         let expected = resources::guid(&dir).map_err(err)?;
         if token != expected {
-            return Err(err(format!("{token_name} {token} does not match the resources at {} ({expected})", dir.display())));
+            return Err(err(format!(
+                "{token_name} {token} does not match the resources at {} ({expected})",
+                dir.display()
+            )));
         }
         let body = resources::load_body(&dir).map_err(err)?;
         let model = Model::new(&body).map_err(err)?;
@@ -209,7 +216,10 @@ pub(crate) fn free(c: *mut c_void, version: Version) {
     // SAFETY: see `instance`.
     if let Some(inst) = unsafe { instance(c) } {
         if inst.version != version {
-            inst.log_error(&format!("{}FreeInstance: the instance was made by the other FMI version's functions; not freed", version.prefix()));
+            inst.log_error(&format!(
+                "{}FreeInstance: the instance was made by the other FMI version's functions; not freed",
+                version.prefix()
+            ));
             return;
         }
         let _ = catch_unwind(AssertUnwindSafe(|| {
@@ -346,8 +356,12 @@ pub(crate) fn set_reals(inst: &mut Instance, vrs: &[u32], vals: &[f64]) -> Resul
         let var = inst.model.variable(r).ok_or_else(|| format!("unknown value reference {r}"))?;
         match var.causality {
             Causality::Input => {}
-            Causality::Parameter if before_start => starts |= matches!(var.slot, Slot::Parameter(p) if p < inst.model.n_states()),
-            Causality::Parameter => return Err(format!("{} is a fixed parameter: settable only before initialization ends", var.name)),
+            Causality::Parameter if before_start => {
+                starts |= matches!(var.slot, Slot::Parameter(p) if p < inst.model.n_states())
+            }
+            Causality::Parameter => {
+                return Err(format!("{} is a fixed parameter: settable only before initialization ends", var.name));
+            }
             _ => return Err(format!("{} is not settable (causality {:?})", var.name, var.causality)),
         }
         if !v.is_finite() {
@@ -376,7 +390,9 @@ pub(crate) fn check_nx(inst: &Instance, nx: size_t) -> Result<(), String> {
 /// state is then the last successful one, logged, and the instance waits in `StepFailed`).
 pub(crate) fn do_step(inst: &mut Instance, func: &str, t: f64, h: f64) -> Result<c_int, String> {
     if !t.is_finite() || !(h >= 0.0) || !h.is_finite() {
-        return Err(format!("currentCommunicationPoint {t} / communicationStepSize {h} must be finite, the step non-negative"));
+        return Err(format!(
+            "currentCommunicationPoint {t} / communicationStepSize {h} must be finite, the step non-negative"
+        ));
     }
     let now = inst.model.time();
     if (t - now).abs() > 1e-9 * now.abs().max(1.0) {
@@ -400,7 +416,12 @@ pub(crate) fn do_step(inst: &mut Instance, func: &str, t: f64, h: f64) -> Result
 }
 
 /// Start time and stop time of an experiment, checked.
-pub(crate) fn setup_experiment(inst: &mut Instance, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), String> {
+pub(crate) fn setup_experiment(
+    inst: &mut Instance,
+    tolerance: Option<f64>,
+    start: f64,
+    stop: Option<f64>,
+) -> Result<(), String> {
     if let Some(tol) = tolerance {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(format!("tolerance {tol} is not a positive number"));
@@ -433,7 +454,12 @@ struct Snapshot {
 
 impl Snapshot {
     fn of(inst: &Instance) -> Snapshot {
-        Snapshot { magic: STATE_MAGIC, machine: inst.state, last_successful_time: inst.last_successful_time, model: inst.model.snapshot() }
+        Snapshot {
+            magic: STATE_MAGIC,
+            machine: inst.state,
+            last_successful_time: inst.last_successful_time,
+            model: inst.model.snapshot(),
+        }
     }
     fn to_bytes(&self) -> Vec<u8> {
         let mut b = vec![self.machine as u32 as u8];
@@ -521,7 +547,12 @@ pub(crate) unsafe fn serialize(s: *mut c_void, out: *mut u8, size: size_t) -> Re
 }
 
 /// Deserialize `size` bytes into the FMU state in `*slot` (new or reused).
-pub(crate) unsafe fn deserialize(inst: &Instance, bytes: *const u8, size: size_t, slot: *mut *mut c_void) -> Result<(), String> {
+pub(crate) unsafe fn deserialize(
+    inst: &Instance,
+    bytes: *const u8,
+    size: size_t,
+    slot: *mut *mut c_void,
+) -> Result<(), String> {
     let bytes = unsafe { slice(bytes, size, "serializedState") }?;
     let snap = Snapshot::from_bytes(bytes, &inst.model)?;
     unsafe { store(slot, snap) }

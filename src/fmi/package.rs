@@ -13,7 +13,13 @@ use std::path::{Path, PathBuf};
 /// Package an FMU at `out` from the body file in `resources_dir` (and any other files
 /// there) and the cdylib `library` (the `libthermoflex.so` built by cargo, see
 /// [`find_library`]). `name` is the modelName. Returns the model description written.
-pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
+pub fn package(
+    resources_dir: &Path,
+    library: &Path,
+    name: &str,
+    out: &Path,
+    version: FmiVersion,
+) -> Result<String, FmiError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
@@ -35,7 +41,13 @@ pub fn package(resources_dir: &Path, library: &Path, name: &str, out: &Path, ver
 
 /// Package an FMU at `out` for the reduced body `body` (stored as `resources/body.tfbody`);
 /// see [`package`]. Returns the model description written.
-pub fn package_body(body: &ReducedBody, library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
+pub fn package_body(
+    body: &ReducedBody,
+    library: &Path,
+    name: &str,
+    out: &Path,
+    version: FmiVersion,
+) -> Result<String, FmiError> {
     let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
     write_fmu(body, &res, library, name, out, version)
 }
@@ -47,7 +59,12 @@ pub fn model_description_of(body: &ReducedBody, name: &str, version: FmiVersion)
 }
 
 /// Model description and documentation summary for `body` with resources `res`.
-fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str, version: FmiVersion) -> Result<(String, String), FmiError> {
+fn describe(
+    body: &ReducedBody,
+    res: &[(String, Vec<u8>)],
+    name: &str,
+    version: FmiVersion,
+) -> Result<(String, String), FmiError> {
     let model = Model::new(body).map_err(FmiError::Body)?;
     let guid = resources::guid_of(res);
     let l = model.layout();
@@ -66,7 +83,14 @@ fn describe(body: &ReducedBody, res: &[(String, Vec<u8>)], name: &str, version: 
     Ok((xml, summary))
 }
 
-fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name: &str, out: &Path, version: FmiVersion) -> Result<String, FmiError> {
+fn write_fmu(
+    body: &ReducedBody,
+    res: &[(String, Vec<u8>)],
+    library: &Path,
+    name: &str,
+    out: &Path,
+    version: FmiVersion,
+) -> Result<String, FmiError> {
     let (xml, summary) = describe(body, res, name, version)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -85,7 +109,9 @@ fn write_fmu(body: &ReducedBody, res: &[(String, Vec<u8>)], library: &Path, name
     }
     let f = std::fs::File::create(out).map_err(io(out))?;
     let mut zip = zip::ZipWriter::new(f);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
     for (path, bytes) in &files {
         zip.start_file(path.as_str(), opts).map_err(zerr)?;
         zip.write_all(bytes).map_err(io(out))?;

@@ -248,10 +248,8 @@ impl Rows<'_> {
         self.add_jac(kb, false, &a, 1.0);
         self.add_jac(ka, false, &a, -1.0);
         let wxa = ka.w.cross(&a);
-        let bias = axd.dot(&ka.bias_w)
-            + ka.w.dot(&wxa.cross(&d))
-            + 2.0 * wxa.dot(&d_dot)
-            + a.dot(&(kb.bias_v - ka.bias_v));
+        let bias =
+            axd.dot(&ka.bias_w) + ka.w.dot(&wxa.cross(&d)) + 2.0 * wxa.dot(&d_dot) + a.dot(&(kb.bias_v - ka.bias_v));
         self.finish(a.dot(&d), 0.0, bias);
     }
 
@@ -295,10 +293,7 @@ impl Rows<'_> {
         let exc = e.cross(&cv);
         self.add_jac(km, true, &exc, 1.0);
         let wxe = km.w.cross(&e);
-        let bias = exc.dot(&km.bias_w)
-            + km.w.dot(&wxe.cross(&cv))
-            + 2.0 * wxe.dot(&c_dot)
-            + e.dot(&c_ddot);
+        let bias = exc.dot(&km.bias_w) + km.w.dot(&wxe.cross(&cv)) + 2.0 * wxe.dot(&c_dot) + e.dot(&c_ddot);
         self.finish(e.dot(&cv), e.dot(&c_dot), bias);
     }
 }

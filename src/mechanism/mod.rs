@@ -10,9 +10,9 @@
 //! See docs/theory.md, "Mechanism and integrator".
 
 mod joints;
+pub mod monolithic;
 mod slider_crank;
 mod thermal;
-pub mod monolithic;
 
 pub use joints::{AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, RotationalDriver};
 pub use slider_crank::{CRANK, ROD, SLIDER, slider_crank};
@@ -178,10 +178,7 @@ impl Mechanism {
             return Err(MechanismError::Invalid(format!("first-order states: no body {b} (have {nb})")));
         };
         if entry.thermal.is_some() {
-            return Err(MechanismError::Invalid(format!(
-                "body '{}' already has first-order states",
-                entry.name
-            )));
+            return Err(MechanismError::Invalid(format!("body '{}' already has first-order states", entry.name)));
         }
         if z0.len() != model.n() || model.jacobian().shape() != (model.n(), model.n()) {
             return Err(MechanismError::Invalid(format!(
@@ -471,7 +468,14 @@ impl Mechanism {
 
     /// [`Mechanism::dynamics`] into `out` (n_vel × n_vel and n_vel; the off-diagonal blocks
     /// of the mass matrix are left as they are, i.e. zero).
-    pub fn dynamics_into(&self, poses: &[Pose], v: &DVector<f64>, p_t: &[Vec<f64>], ws: &mut Workspace, out: &mut Dynamics) {
+    pub fn dynamics_into(
+        &self,
+        poses: &[Pose],
+        v: &DVector<f64>,
+        p_t: &[Vec<f64>],
+        ws: &mut Workspace,
+        out: &mut Dynamics,
+    ) {
         for (b, e) in self.bodies.iter().enumerate() {
             let o = e.vel_offset;
             let n = e.body.n_vel();
@@ -508,7 +512,15 @@ impl Mechanism {
     }
 
     /// [`Mechanism::constraints`] into `ev` (n_c rows, n_vel columns).
-    pub fn constraints_into(&self, t: f64, poses: &[Pose], v: &DVector<f64>, p_t: &[Vec<f64>], ws: &mut Workspace, ev: &mut ConstraintEval) {
+    pub fn constraints_into(
+        &self,
+        t: f64,
+        poses: &[Pose],
+        v: &DVector<f64>,
+        p_t: &[Vec<f64>],
+        ws: &mut Workspace,
+        ev: &mut ConstraintEval,
+    ) {
         let fill = |a: &Attach, out: &mut Marker| {
             if let Attach::Marker { body, marker } = a {
                 self.bodies[*body].body.marker_into(*marker, &self.config(*body, poses, v, p_t), out);
@@ -520,7 +532,10 @@ impl Mechanism {
             fill(&j.b, slots.next().expect("workspace of this mechanism"));
         }
         for d in &self.drivers {
-            fill(&Attach::Marker { body: d.body, marker: d.marker }, slots.next().expect("workspace of this mechanism"));
+            fill(
+                &Attach::Marker { body: d.body, marker: d.marker },
+                slots.next().expect("workspace of this mechanism"),
+            );
         }
         fn kin<'m>(mech: &Mechanism, a: &Attach, m: &'m Marker) -> Kin<'m> {
             match a {
@@ -578,7 +593,8 @@ impl Mechanism {
     /// universal joint), where the KKT solve is singular: the rigid step then takes the
     /// least-squares minimum-norm solution ([`Self::min_norm_change`]).
     fn least_change(&self, mass: &DMatrix<f64>, jac: &DMatrix<f64>, g: &DVector<f64>) -> Option<DVector<f64>> {
-        let rigid: Vec<usize> = (0..self.bodies.len()).flat_map(|b| self.vel_range(b).start..self.vel_range(b).start + 6).collect();
+        let rigid: Vec<usize> =
+            (0..self.bodies.len()).flat_map(|b| self.vel_range(b).start..self.vel_range(b).start + 6).collect();
         if rigid.len() < self.n_vel {
             let m_r = mass.select_rows(&rigid).select_columns(&rigid);
             let j_r = jac.select_columns(&rigid);

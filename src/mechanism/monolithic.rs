@@ -177,7 +177,8 @@ pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {
 
 /// Create the scene's integrator (generalized-α with the scene's step and ρ∞).
 pub fn solver<'m>(scene: &Scene, model: &'m SceneModel) -> Result<GeneralizedAlpha<'m>, RunError> {
-    let opts = SolverOptions { rtol: scene.solver.newton_rtol, atol: scene.solver.newton_atol, ..SolverOptions::default() };
+    let opts =
+        SolverOptions { rtol: scene.solver.newton_rtol, atol: scene.solver.newton_atol, ..SolverOptions::default() };
     Ok(GeneralizedAlpha::new(&model.mechanism, scene.solver.step, scene.solver.rho_inf, opts)?)
 }
 

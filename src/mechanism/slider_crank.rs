@@ -40,8 +40,7 @@ pub fn slider_crank(
     rod: Box<dyn Body>,
     gravity: Vector3<f64>,
 ) -> Result<Mechanism, MechanismError> {
-    let MechanismSpec::SliderCrank { crank_length: r, crank_speed: omega, offset: e, slider_mass, crank_mass } =
-        *spec;
+    let MechanismSpec::SliderCrank { crank_length: r, crank_speed: omega, offset: e, slider_mass, crank_mass } = *spec;
     let bad = |m: String| Err(MechanismError::Invalid(format!("slider-crank: {m}")));
     if !(r > 0.0 && r.is_finite()) || !(e >= 0.0 && e.is_finite()) || !omega.is_finite() {
         return bad(format!("crank length {r} m, offset {e} m, speed {omega} rad/s must be finite, r > 0"));
@@ -83,9 +82,13 @@ pub fn slider_crank(
 
     // Crank: a slender bar from the axis to the pin, along its body z.
     let ic = crank_mass * r * r / 12.0;
-    let crank = RigidBody::from_com(crank_mass, Vector3::new(0.0, 0.0, 0.5 * r), Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)))
-        .with_marker(Vector3::zeros(), z_along_global_x())
-        .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
+    let crank = RigidBody::from_com(
+        crank_mass,
+        Vector3::new(0.0, 0.0, 0.5 * r),
+        Matrix3::from_diagonal(&Vector3::new(ic, ic, 1e-3 * ic)),
+    )
+    .with_marker(Vector3::zeros(), z_along_global_x())
+    .with_marker(Vector3::new(0.0, 0.0, r), Matrix3::identity());
     let mut v_crank = DVector::zeros(6);
     v_crank[3] = omega;
     mech.add_body("crank", Box::new(crank), Pose::rigid(Vector3::zeros(), UnitQuaternion::identity()), v_crank)?;

@@ -16,9 +16,7 @@
 
 use super::eigen::{self, EigenOptions, EigenProgress};
 use super::linalg::{self, Cholesky};
-use super::{
-    FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody,
-};
+use super::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody};
 use crate::fe::{self, Face, FeError, Mesh, Sparse};
 use crate::scene::{Effects, FrameSpec, PatchLoad, Scene};
 use faer::sparse::Triplet;
@@ -127,10 +125,8 @@ pub fn reduce_with_progress(
     // Face selections are in mesh coordinates: resolve them before moving to the body frame.
     let mut interfaces = Vec::new();
     for (k, spec) in body.interfaces.iter().enumerate() {
-        let faces = fe::select_faces(&mesh, &spec.faces).map_err(|e| ReductionError::Setup {
-            key: format!("interfaces[{k}].faces"),
-            message: e.to_string(),
-        })?;
+        let faces = fe::select_faces(&mesh, &spec.faces)
+            .map_err(|e| ReductionError::Setup { key: format!("interfaces[{k}].faces"), message: e.to_string() })?;
         let nodes = fe::face_nodes(&faces);
         let master = spec.master.map(Vector3::from).unwrap_or_else(|| centroid(&mesh, &nodes));
         interfaces.push(Interface { name: spec.name.clone(), nodes, master });
@@ -144,10 +140,8 @@ pub fn reduce_with_progress(
     check_disjoint(interfaces.iter().map(|i| (i.name.as_str(), i.nodes.as_slice())), "interfaces")?;
     let mut patches = Vec::new();
     for (k, spec) in body.patches.iter().enumerate() {
-        let faces = fe::select_faces(&mesh, &spec.faces).map_err(|e| ReductionError::Setup {
-            key: format!("patches[{k}].faces"),
-            message: e.to_string(),
-        })?;
+        let faces = fe::select_faces(&mesh, &spec.faces)
+            .map_err(|e| ReductionError::Setup { key: format!("patches[{k}].faces"), message: e.to_string() })?;
         patches.push(Patch { index: k, nodes: fe::face_nodes(&faces), faces });
     }
     let frame = body_frame(body.frame, &interfaces)?;
@@ -210,8 +204,7 @@ pub fn reduce_with_progress(
                 &mut |p| progress(Stage::StructuralModes, Some(p)),
             )
             .map_err(|e| ReductionError::Numerics { stage: "structural modes", message: e.to_string() })?;
-            frequencies_hz =
-                pairs.values.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
+            frequencies_hz = pairs.values.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
             lap(Stage::StructuralModes, &mut times, &mut clock);
             let (n_k, n_c) = (pairs.values.len(), structure.n_c());
             b_ff = DMatrix::zeros(n_red, n_k + n_c);
@@ -358,10 +351,7 @@ fn centroid(mesh: &Mesh, nodes: &[usize]) -> Vector3<f64> {
     sum / nodes.len().max(1) as f64
 }
 
-fn check_disjoint<'a>(
-    sets: impl Iterator<Item = (&'a str, &'a [usize])>,
-    key: &str,
-) -> Result<(), ReductionError> {
+fn check_disjoint<'a>(sets: impl Iterator<Item = (&'a str, &'a [usize])>, key: &str) -> Result<(), ReductionError> {
     let mut owner = std::collections::HashMap::new();
     for (name, nodes) in sets {
         for &a in nodes {
@@ -380,8 +370,7 @@ fn check_disjoint<'a>(
 
 /// Every connected part of the mesh must touch a structural interface, or K_ii is singular.
 fn check_attached(mesh: &Mesh, interfaces: &[Interface]) -> Result<(), ReductionError> {
-    let attached: std::collections::HashSet<usize> =
-        interfaces.iter().flat_map(|i| i.nodes.iter().copied()).collect();
+    let attached: std::collections::HashSet<usize> = interfaces.iter().flat_map(|i| i.nodes.iter().copied()).collect();
     for part in fe::element_components(mesh) {
         let touches = part.iter().any(|&e| mesh.elements[e].nodes.iter().any(|a| attached.contains(a)));
         if !touches {
@@ -420,7 +409,9 @@ fn body_frame(spec: FrameSpec, interfaces: &[Interface]) -> Result<Frame, Reduct
             let Some(second) = interfaces.get(1) else {
                 return Err(ReductionError::Setup {
                     key: "frame".into(),
-                    message: "the chord frame needs two structural interfaces; add one or set frame = \"first_interface\"".into(),
+                    message:
+                        "the chord frame needs two structural interfaces; add one or set frame = \"first_interface\""
+                            .into(),
                 });
             };
             let d = second.master - origin;
@@ -526,7 +517,6 @@ impl StructuralDofs {
     fn n_red(&self) -> usize {
         self.n_i + self.n_c
     }
-
 
     /// Tᵀ A T for a full structural matrix A (3N × 3N).
     fn transform(&self, a: &Sparse) -> Sparse {
@@ -835,7 +825,16 @@ fn reduce_thermal(
         .filter_map(|p| nodal_loads[p.index].as_ref())
         .map(|f| DVector::from_iterator(n_i, internal.iter().map(|&a| f[a])))
         .collect();
-    let shifted_modes = shifted_constraint_modes(&k_ii, &c_ii, &k_ic, &c_ic, &psi, &flux_interior, &pairs.vectors, &settings.thermal_time_scales)?;
+    let shifted_modes = shifted_constraint_modes(
+        &k_ii,
+        &c_ii,
+        &k_ic,
+        &c_ic,
+        &psi,
+        &flux_interior,
+        &pairs.vectors,
+        &settings.thermal_time_scales,
+    )?;
     // The interior fields: eigenmodes, then the shifted constraint modes.
     let interior = DMatrix::from_fn(n_i, n_eigen + shifted_modes.ncols(), |i, k| {
         if k < n_eigen { pairs.vectors[(i, k)] } else { shifted_modes[(i, k - n_eigen)] }
@@ -936,7 +935,9 @@ fn shifted_constraint_modes(
     }
     // C-orthonormalisation (Gram–Schmidt, twice) against the modes and each other; each
     // basis vector u is kept with C u.
-    let times_c = |x: &DVector<f64>| linalg::sparse_times(c_ii, &DMatrix::from_column_slice(n_i, 1, x.as_slice())).column(0).into_owned();
+    let times_c = |x: &DVector<f64>| {
+        linalg::sparse_times(c_ii, &DMatrix::from_column_slice(n_i, 1, x.as_slice())).column(0).into_owned()
+    };
     let mut basis: Vec<(DVector<f64>, DVector<f64>)> = modes
         .column_iter()
         .map(|u| {

@@ -88,9 +88,7 @@ pub struct Eigenpairs {
 /// Why the eigenpairs could not be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum EigenError {
-    #[error(
-        "the pencil needs square K and M of one size, got K {k_rows}×{k_cols} and M {m_rows}×{m_cols}"
-    )]
+    #[error("the pencil needs square K and M of one size, got K {k_rows}×{k_cols} and M {m_rows}×{m_cols}")]
     Shape { k_rows: usize, k_cols: usize, m_rows: usize, m_cols: usize },
     #[error("the factorisation has dimension {factor} but the pencil has dimension {dim}")]
     FactorDimension { factor: usize, dim: usize },
@@ -117,12 +115,7 @@ pub enum EigenError {
 
 /// The lowest `count` eigenpairs of the pencil (K, M); see the module docs for the method
 /// and the convergence test. `count = 0` gives an empty result.
-pub fn lowest_eigenpairs(
-    k: &Sparse,
-    m: &Sparse,
-    count: usize,
-    opts: &EigenOptions,
-) -> Result<Eigenpairs, EigenError> {
+pub fn lowest_eigenpairs(k: &Sparse, m: &Sparse, count: usize, opts: &EigenOptions) -> Result<Eigenpairs, EigenError> {
     let n = check_pencil(k, m, count, opts)?;
     if count == 0 {
         return Ok(empty(n));
@@ -131,8 +124,8 @@ pub fn lowest_eigenpairs(
         return dense_eigenpairs(k, m, count);
     }
     let shifted = if opts.shift == 0.0 { k.clone() } else { linalg::sparse_add(k, -opts.shift, m) };
-    let factor = Cholesky::new(&shifted)
-        .map_err(|source| EigenError::ShiftNotBelowSpectrum { shift: opts.shift, source })?;
+    let factor =
+        Cholesky::new(&shifted).map_err(|source| EigenError::ShiftNotBelowSpectrum { shift: opts.shift, source })?;
     block_lanczos(&factor, k, m, count, opts, &mut |_| {})
 }
 
@@ -206,12 +199,7 @@ fn use_dense(n: usize, count: usize) -> bool {
 fn check_pencil(k: &Sparse, m: &Sparse, count: usize, opts: &EigenOptions) -> Result<usize, EigenError> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
-        return Err(EigenError::Shape {
-            k_rows: k.nrows(),
-            k_cols: k.ncols(),
-            m_rows: m.nrows(),
-            m_cols: m.ncols(),
-        });
+        return Err(EigenError::Shape { k_rows: k.nrows(), k_cols: k.ncols(), m_rows: m.nrows(), m_cols: m.ncols() });
     }
     if count > n {
         return Err(EigenError::TooMany { count, dim: n });
@@ -250,17 +238,16 @@ fn dense_eigenpairs(k: &Sparse, m: &Sparse, count: usize) -> Result<Eigenpairs, 
 fn dense_pencil(a: &DMatrix<f64>, b: &DMatrix<f64>, count: usize) -> Result<(Vec<f64>, DMatrix<f64>), EigenError> {
     let n = a.nrows();
     let sym = |x: &DMatrix<f64>| (x + x.transpose()) * 0.5;
-    let chol = nalgebra::Cholesky::new(sym(b)).ok_or_else(|| {
-        EigenError::MassNotPositiveDefinite("its dense Cholesky factorisation failed".into())
-    })?;
+    let chol = nalgebra::Cholesky::new(sym(b))
+        .ok_or_else(|| EigenError::MassNotPositiveDefinite("its dense Cholesky factorisation failed".into()))?;
     let l = chol.l();
     // L⁻¹ A, then L⁻¹ (L⁻¹ A)ᵀ = L⁻¹ A L⁻ᵀ (A symmetric).
-    let la = l.solve_lower_triangular(&sym(a)).ok_or_else(|| {
-        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
-    })?;
-    let c = l.solve_lower_triangular(&la.transpose()).ok_or_else(|| {
-        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
-    })?;
+    let la = l
+        .solve_lower_triangular(&sym(a))
+        .ok_or_else(|| EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into()))?;
+    let c = l
+        .solve_lower_triangular(&la.transpose())
+        .ok_or_else(|| EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into()))?;
     // Scale by a power of two (exact) so the eigensolver works near unit size.
     let amax = c.amax();
     let scale = if amax > 0.0 && amax.is_finite() { 2f64.powi(amax.log2().round() as i32) } else { 1.0 };
@@ -270,9 +257,9 @@ fn dense_pencil(a: &DMatrix<f64>, b: &DMatrix<f64>, count: usize) -> Result<(Vec
     order.truncate(count);
     let values = order.iter().map(|&i| eig.eigenvalues[i] * scale).collect();
     let y = DMatrix::from_fn(n, count, |r, c| eig.eigenvectors[(r, order[c])]);
-    let v = l.tr_solve_lower_triangular(&y).ok_or_else(|| {
-        EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into())
-    })?;
+    let v = l
+        .tr_solve_lower_triangular(&y)
+        .ok_or_else(|| EigenError::MassNotPositiveDefinite("its Cholesky factor is singular".into()))?;
     Ok((values, v))
 }
 
@@ -585,13 +572,7 @@ fn block_lanczos(
         }
     }
     let (converged, worst) = last.map(|c| (c.converged, c.worst)).unwrap_or((0, f64::INFINITY));
-    Err(EigenError::NotConverged {
-        converged,
-        requested: count,
-        iterations,
-        tol: opts.tol,
-        worst,
-    })
+    Err(EigenError::NotConverged { converged, requested: count, iterations, tol: opts.tol, worst })
 }
 
 /// `V[:, 0..cols] · s`.
@@ -611,15 +592,7 @@ fn mul_basis(v: &DMatrix<f64>, cols: usize, s: &DMatrix<f64>) -> DMatrix<f64> {
 /// Form the wanted Ritz vectors and test each against the true residual (module docs).
 /// `M y` comes from the stored `M V` (equal to the sparse product up to rounding, far
 /// below the tolerance); `K y` is a sparse product.
-fn check_ritz(
-    basis: &Basis,
-    s: &DMatrix<f64>,
-    k: &Sparse,
-    sigma: f64,
-    tol: f64,
-    k_norm: f64,
-    m_norm: f64,
-) -> Check {
+fn check_ritz(basis: &Basis, s: &DMatrix<f64>, k: &Sparse, sigma: f64, tol: f64, k_norm: f64, m_norm: f64) -> Check {
     let y = mul_basis(&basis.v, basis.expanded, s);
     let my = mul_basis(&basis.mv, basis.expanded, s);
     let ky = linalg::sparse_times(k, &y);

@@ -42,9 +42,7 @@ pub enum FileError {
     Truncated { path: String, expected: u64, found: u64 },
     #[error("{path} has {extra} unexpected bytes after the payload")]
     TrailingBytes { path: String, extra: u64 },
-    #[error(
-        "{path} is corrupted (CRC mismatch: the header says {expected:08x}, the payload has {found:08x})"
-    )]
+    #[error("{path} is corrupted (CRC mismatch: the header says {expected:08x}, the payload has {found:08x})")]
     Corrupted { path: String, expected: u32, found: u32 },
     #[error("{path} has an undecodable payload: {message}")]
     Payload { path: String, message: String },

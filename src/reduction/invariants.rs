@@ -48,9 +48,11 @@ impl Invariants {
         let n_p = phi.ncols();
         // Component-wise position columns X_i (N) and basis blocks P_i (N × n_p).
         let xs: Vec<DVector<f64>> = (0..3).map(|i| DVector::from_fn(n, |a, _| x[a][i])).collect();
-        let ps: Vec<DMatrix<f64>> =
-            (0..3).map(|i| DMatrix::from_fn(n, n_p, |a, k| phi[(3 * a + i, k)])).collect();
-        let mx: Vec<DVector<f64>> = xs.iter().map(|v| sparse_times(mass, &DMatrix::from_column_slice(n, 1, v.as_slice())).column(0).into_owned()).collect();
+        let ps: Vec<DMatrix<f64>> = (0..3).map(|i| DMatrix::from_fn(n, n_p, |a, k| phi[(3 * a + i, k)])).collect();
+        let mx: Vec<DVector<f64>> = xs
+            .iter()
+            .map(|v| sparse_times(mass, &DMatrix::from_column_slice(n, 1, v.as_slice())).column(0).into_owned())
+            .collect();
         let mp: Vec<DMatrix<f64>> = ps.iter().map(|p| sparse_times(mass, p)).collect();
         let ones = DVector::from_element(n, 1.0);
         let m1 = sparse_times(mass, &DMatrix::from_column_slice(n, 1, ones.as_slice())).column(0).into_owned();

@@ -228,11 +228,7 @@ pub fn submatrix(a: &Sparse, rows: &[usize], cols: &[usize]) -> Sparse {
 }
 
 /// Sparse matrix from (row, column, value) triplets; duplicates are summed.
-pub fn from_triplets(
-    nrows: usize,
-    ncols: usize,
-    triplets: &[(usize, usize, f64)],
-) -> Result<Sparse, LinalgError> {
+pub fn from_triplets(nrows: usize, ncols: usize, triplets: &[(usize, usize, f64)]) -> Result<Sparse, LinalgError> {
     let t: Vec<Triplet<usize, usize, f64>> =
         triplets.iter().map(|&(row, col, val)| Triplet { row, col, val }).collect();
     Sparse::try_new_from_triplets(nrows, ncols, &t).map_err(|e| LinalgError::Build {

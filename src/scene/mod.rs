@@ -14,7 +14,9 @@ mod load;
 mod validate;
 
 pub use effects::{Effect, EffectOrigin, EffectStatus, Effects};
-pub use load::{DEFAULT_SCENE, SceneError, default_scene, from_toml_str, load, load_with_dir, to_toml_string, validate};
+pub use load::{
+    DEFAULT_SCENE, SceneError, default_scene, from_toml_str, load, load_with_dir, to_toml_string, validate,
+};
 
 /// A complete scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

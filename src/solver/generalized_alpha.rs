@@ -25,8 +25,8 @@
 //! factorised once (F = ∂f/∂z is constant). The small coupling of z into the mechanical
 //! residual (through p_T) is left out of the iteration matrix.
 
-use crate::body::Config;
 use super::saddle::BlockSaddle;
+use crate::body::Config;
 use crate::kernels;
 use crate::mechanism::{ConstraintEval, Dynamics, Mechanism, MechanismError, Pose, Workspace};
 use nalgebra::{DMatrix, DVector, Dyn, LU, Matrix3, Vector3};
@@ -204,7 +204,16 @@ impl Eval {
 
     /// Evaluate the mechanism at (t, q, v) and the residual r = M v̇ − h + Jᵀ λ.
     #[allow(clippy::too_many_arguments)]
-    fn residual(&mut self, mech: &Mechanism, t: f64, q: &[Pose], v: &DVector<f64>, vdot: &DVector<f64>, lam: &DVector<f64>, p_t: &[Vec<f64>]) {
+    fn residual(
+        &mut self,
+        mech: &Mechanism,
+        t: f64,
+        q: &[Pose],
+        v: &DVector<f64>,
+        vdot: &DVector<f64>,
+        lam: &DVector<f64>,
+        p_t: &[Vec<f64>],
+    ) {
         mech.dynamics_into(q, v, p_t, &mut self.ws, &mut self.dynamics);
         mech.constraints_into(t, q, v, p_t, &mut self.ws, &mut self.cons);
         // r = M v̇ − h + Jᵀ λ, M block diagonal by body; on slices of the column-major
@@ -474,7 +483,9 @@ impl<'m> GeneralizedAlpha<'m> {
     /// transient instead.
     pub fn step(&mut self) -> Result<StepStats, SolverError> {
         match self.single_step() {
-            Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. }) if self.plain_start.is_some() => {
+            Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. })
+                if self.plain_start.is_some() =>
+            {
                 if let Some(a0) = self.plain_start.take() {
                     self.now.a = a0;
                 }
@@ -563,7 +574,10 @@ impl<'m> GeneralizedAlpha<'m> {
                 mech.first_order_rates(t1, &z1, &mut rate);
                 let rz = (&zdot1 - &rate) / (-kappa);
                 let Some(dz) = tlu.solve(&rz) else {
-                    return Err(SolverError::SingularMatrix { time: t1, hint: "singular first-order iteration matrix I − F/κ" });
+                    return Err(SolverError::SingularMatrix {
+                        time: t1,
+                        hint: "singular first-order iteration matrix I − F/κ",
+                    });
                 };
                 z1 += &dz;
                 zdot1 += &dz * kappa;
@@ -595,7 +609,8 @@ impl<'m> GeneralizedAlpha<'m> {
         let p_t1 = mech.thermal_outputs(t1, &z1);
         let mut q1 = self.poses.clone();
 
-        let mut refresh = self.factor.is_none() || self.refresh_next || !self.opts.reuse_jacobian || self.lu_tangent != tangent;
+        let mut refresh =
+            self.factor.is_none() || self.refresh_next || !self.opts.reuse_jacobian || self.lu_tangent != tangent;
         let mut updates = 0;
         let mut prev = f64::INFINITY;
         let mut last_residual = f64::NAN;
@@ -750,7 +765,8 @@ impl<'m> GeneralizedAlpha<'m> {
     /// Kinetic energy plus the potential of gravity, J (elastic strain energy is not part
     /// of the `Body` trait and not included).
     pub fn energy(&self) -> f64 {
-        self.mech.kinetic_energy(&self.poses, &self.now.v, &self.p_t) + self.mech.gravity_potential(&self.poses, &self.p_t)
+        self.mech.kinetic_energy(&self.poses, &self.now.v, &self.p_t)
+            + self.mech.gravity_potential(&self.poses, &self.p_t)
     }
     /// Cumulative Newton statistics.
     pub fn stats(&self) -> NewtonStats {

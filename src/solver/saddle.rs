@@ -20,8 +20,8 @@
 //! finite-difference tangent is unsymmetric; a body may lack inertia in some direction) the
 //! caller factorises S densely instead. See docs/theory.md, "Solving the iteration matrix".
 
-use nalgebra::{DMatrix, DVector, Dyn, LU};
 use crate::kernels;
+use nalgebra::{DMatrix, DVector, Dyn, LU};
 use std::ops::Range;
 
 /// `with_n!(n, |m| body)`: `body` with `m` = n, compiled twice — once with the constant 6 (a
@@ -88,7 +88,15 @@ impl BlockSaddle {
             .into_iter()
             .map(|(cols, rows)| {
                 let (n, m) = (cols.len(), rows.len());
-                BodyBlock { cols, rows, l: vec![0.0; n * n], inv_diag: vec![0.0; n], w: vec![0.0; n * m], v: vec![0.0; n * m], v_is_w: false }
+                BodyBlock {
+                    cols,
+                    rows,
+                    l: vec![0.0; n * n],
+                    inv_diag: vec![0.0; n],
+                    w: vec![0.0; n * m],
+                    v: vec![0.0; n * m],
+                    v_is_w: false,
+                }
             })
             .collect();
         BlockSaddle { blocks, n_v, n_c, schur: DMatrix::zeros(n_c, n_c), schur_lu: None }

@@ -91,7 +91,12 @@ pub fn eval_seconds(rb: &ReducedBody) -> Result<f64, String> {
     }
 }
 
-fn variant(scene: &Scene, base_dir: &Path, end_time: f64, cache: &mut Vec<(Effects, Result<Variant, String>)>) -> Result<Variant, String> {
+fn variant(
+    scene: &Scene,
+    base_dir: &Path,
+    end_time: f64,
+    cache: &mut Vec<(Effects, Result<Variant, String>)>,
+) -> Result<Variant, String> {
     crate::scene::validate(scene).map_err(|e| e.to_string())?;
     let effects = Effects::resolve(scene);
     if let Some((_, v)) = cache.iter().find(|(e, _)| *e == effects) {
@@ -102,15 +107,17 @@ fn variant(scene: &Scene, base_dir: &Path, end_time: f64, cache: &mut Vec<(Effec
         let eval = eval_seconds(&rb)?;
         let h = scene.solver.step;
         let interval = 10.0 * h;
-        let settings = RunSettings {
-            basis: super::fmu::scene_basis(scene),
-            step: h,
-            path: super::RunPath::Monolithic,
-        };
+        let settings = RunSettings { basis: super::fmu::scene_basis(scene), step: h, path: super::RunPath::Monolithic };
         let t0 = Instant::now();
         let run = run_monolithic(scene, &rb, settings, end_time, interval).map_err(|e: StudyError| e.to_string())?;
         let wall = t0.elapsed().as_secs_f64();
-        Ok(Variant { effects, coordinates: rb.n_f + rb.n_t, eval_seconds: eval, wall_per_sim_second: wall / end_time, run })
+        Ok(Variant {
+            effects,
+            coordinates: rb.n_f + rb.n_t,
+            eval_seconds: eval,
+            wall_per_sim_second: wall / end_time,
+            run,
+        })
     })();
     cache.push((effects, v.clone()));
     v
@@ -154,7 +161,10 @@ pub fn markdown(scene: &str, prices: &[EffectPrice], end_time: f64, as_given: Op
         s,
         "Each effect forced on and forced off (`[effects]`), everything else as the scene infers it. Cost per derivative evaluation = one FlexibleBody mass matrix + generalized forces; wall time per simulated second of the monolithic run (run to {end_time} s). \"Answer moves\" = max-norm change when the effect is off, relative to the on run's range (slider / deflection / elongation / T_max).\n"
     );
-    let _ = writeln!(s, "| effect | in this scene | coordinates added | eval µs on / off | wall s per sim s on / off | answer moves when off |");
+    let _ = writeln!(
+        s,
+        "| effect | in this scene | coordinates added | eval µs on / off | wall s per sim s on / off | answer moves when off |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|");
     for p in prices {
         let coords = match (&p.on, &p.off) {

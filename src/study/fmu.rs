@@ -101,13 +101,19 @@ pub fn configure(
         return FmuPath::Skip(format!("{} not found (the FMU path runs from a source checkout)", script.display()));
     }
     let Some(library) = crate::fmi::package::find_library() else {
-        return FmuPath::Skip("libthermoflex.so not found next to the executable (cargo build builds the cdylib)".into());
+        return FmuPath::Skip(
+            "libthermoflex.so not found next to the executable (cargo build builds the cdylib)".into(),
+        );
     };
     FmuPath::Run(FmuOptions {
         python,
         script,
         scene_file: scene_file.to_path_buf(),
-        library, tolerances, joint_stiffness, work_dir: work_dir.to_path_buf() })
+        library,
+        tolerances,
+        joint_stiffness,
+        work_dir: work_dir.to_path_buf(),
+    })
 }
 
 /// The scene's own basis (the one `thermoflex fmu SCENE` packages).
@@ -137,7 +143,8 @@ pub(crate) fn prepare(scene: &Scene, base_dir: &Path, o: &FmuOptions) -> Result<
     std::fs::create_dir_all(&o.work_dir).map_err(|e| format!("{}: {e}", o.work_dir.display()))?;
     let fmu = o.work_dir.join(format!("{}.fmu", scene.name));
     // FMI 2.0: the script drives it through fmpy's FMU2Model.
-    crate::fmi::package_body(&rb, &o.library, &scene.name, &fmu, crate::fmi::FmiVersion::V2).map_err(|e| format!("packaging the FMU: {e}"))?;
+    crate::fmi::package_body(&rb, &o.library, &scene.name, &fmu, crate::fmi::FmiVersion::V2)
+        .map_err(|e| format!("packaging the FMU: {e}"))?;
     let model = monolithic::build(scene, &rb).map_err(|e| e.to_string())?;
     let ls = monolithic::loop_start(scene, &rb, &model).map_err(|e| e.to_string())?;
     let start = o.work_dir.join("start.json");
@@ -147,13 +154,7 @@ pub(crate) fn prepare(scene: &Scene, base_dir: &Path, o: &FmuOptions) -> Result<
 
 /// Run the loop at one tolerance; a failure (script error, unreadable output) becomes a
 /// failed row with the reason.
-pub(crate) fn run_one(
-    p: &Prepared,
-    o: &FmuOptions,
-    rtol: f64,
-    end_time: f64,
-    interval: f64,
-) -> RunResult {
+pub(crate) fn run_one(p: &Prepared, o: &FmuOptions, rtol: f64, end_time: f64, interval: f64) -> RunResult {
     let settings = RunSettings { basis: p.basis, step: f64::NAN, path: RunPath::FmuCvode { rtol } };
     let mut r = RunResult {
         settings,
@@ -212,21 +213,25 @@ fn run_script(
     let text = std::fs::read_to_string(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
     let mut samples = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| format!("{} line {}: {e}", csv.display(), i + 1))?;
-        let row: [f64; 8] = v.try_into().map_err(|_| format!("{} line {}: expected 8 columns", csv.display(), i + 1))?;
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{} line {}: {e}", csv.display(), i + 1))?;
+        let row: [f64; 8] =
+            v.try_into().map_err(|_| format!("{} line {}: expected 8 columns", csv.display(), i + 1))?;
         samples.push(row);
     }
     // The rows must be the monolithic runs' sample times k·interval, or no error compares.
     let expected = (end_time / interval).round() as usize + 1;
-    if samples.len() != expected || samples.iter().enumerate().any(|(k, r)| (r[0] - k as f64 * interval).abs() > 1e-9 * end_time) {
-        return Err(format!(
-            "{}: {} rows, expected {expected} at t = k·{interval} s",
-            csv.display(),
-            samples.len()
-        ));
+    if samples.len() != expected
+        || samples.iter().enumerate().any(|(k, r)| (r[0] - k as f64 * interval).abs() > 1e-9 * end_time)
+    {
+        return Err(format!("{}: {} rows, expected {expected} at t = k·{interval} s", csv.display(), samples.len()));
     }
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&summary).map_err(|e| format!("{}: {e}", summary.display()))?)
-        .map_err(|e| format!("{}: {e}", summary.display()))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).map_err(|e| format!("{}: {e}", summary.display()))?)
+            .map_err(|e| format!("{}: {e}", summary.display()))?;
     let num = |k: &str| json[k].as_f64().ok_or_else(|| format!("{}: no number `{k}`", summary.display()));
     Ok((samples, num("cpu_seconds")?, num("joint_stretch")?))
 }

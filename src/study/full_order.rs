@@ -6,8 +6,8 @@
 
 use super::StudyError;
 use crate::fe::{self, Sparse};
-use crate::reduction::linalg::{self, Cholesky};
 use crate::reduction::ReducedBody;
+use crate::reduction::linalg::{self, Cholesky};
 use crate::scene::{PatchLoad, Scene, Signal};
 use nalgebra::{DMatrix, DVector};
 use std::path::Path;
@@ -44,7 +44,8 @@ impl FullOrder {
         let mut mesh = fe::build_mesh(&scene.body.mesh, base_dir).map_err(|e| fe_err(e.to_string()))?;
         let mut patches = Vec::new();
         for spec in &scene.body.patches {
-            let faces = fe::select_faces(&mesh, &spec.faces).map_err(|e| fe_err(format!("patch `{}`: {e}", spec.name)))?;
+            let faces =
+                fe::select_faces(&mesh, &spec.faces).map_err(|e| fe_err(format!("patch `{}`: {e}", spec.name)))?;
             patches.push((spec.load.clone(), faces));
         }
         let mut clamped = Vec::new();
@@ -163,7 +164,8 @@ impl FullOrder {
     /// Full static thermal deformation u (3N) of the nodal temperature rise ϑ, interfaces
     /// clamped: K_free u_free = (K_uT ϑ)_free.
     pub fn static_deformation(&self, theta: &DVector<f64>) -> DVector<f64> {
-        let f = linalg::sparse_times(&self.thermal_stress, &DMatrix::from_column_slice(theta.len(), 1, theta.as_slice()));
+        let f =
+            linalg::sparse_times(&self.thermal_stress, &DMatrix::from_column_slice(theta.len(), 1, theta.as_slice()));
         let mut rf = DMatrix::from_fn(self.free_dofs.len(), 1, |i, _| f[(self.free_dofs[i], 0)]);
         self.k_free.solve_in_place(&mut rf);
         let mut u = DVector::zeros(3 * self.n_nodes);

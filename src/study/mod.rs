@@ -95,8 +95,7 @@ pub struct RunSettings {
 }
 
 /// The quantities whose errors the study reports, in column order.
-pub const ERROR_QUANTITIES: [&str; 5] =
-    ["slider_position", "midspan_deflection", "elongation", "T_max", "T_mean"];
+pub const ERROR_QUANTITIES: [&str; 5] = ["slider_position", "midspan_deflection", "elongation", "T_max", "T_mean"];
 
 /// What one run produced.
 #[derive(Clone, Debug)]
@@ -218,7 +217,8 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
         push(Basis { thermal_constraint_modes: false, ..reference });
     }
     // Cheap combinations for the Pareto front: small bases on both sides.
-    for &(f, t) in if quick { &[(2usize, 2usize)][..] } else { &[(2, 2), (4, 2), (4, 4), (8, 4), (8, 8), (16, 8)][..] } {
+    for &(f, t) in if quick { &[(2usize, 2usize)][..] } else { &[(2, 2), (4, 2), (4, 4), (8, 4), (8, 8), (16, 8)][..] }
+    {
         push(Basis { structural_modes: f, thermal_modes: t, ..reference });
         push(Basis { structural_modes: f, thermal_modes: t, thermally_induced_modes: false, ..reference });
     }
@@ -306,9 +306,7 @@ pub fn run_monolithic(
     }
     for _ in 0..n_samples {
         for _ in 0..per_sample {
-            solver
-                .step()
-                .map_err(|e| StudyError::Run { settings: label(), source: RunError::Solver(e) })?;
+            solver.step().map_err(|e| StudyError::Run { settings: label(), source: RunError::Solver(e) })?;
         }
         samples.push(monolithic::sample(&model, &solver));
         if thermal {
@@ -382,7 +380,10 @@ pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) 
     if let Some(fo) = full {
         if fo.summaries.len() == run.samples.len() {
             for (j, col) in [6usize, 7].into_iter().enumerate() {
-                let (lo, hi) = fo.summaries.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
+                let (lo, hi) = fo
+                    .summaries
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
                 let e = run.samples.iter().zip(&fo.summaries).map(|(a, b)| (a[col] - b[j]).abs()).fold(0.0, f64::max);
                 t_summary_vs_fe[j] = if hi > lo { e / (hi - lo) } else { e };
             }
@@ -534,20 +535,15 @@ pub fn run(
     };
     let reference = runs
         .iter()
-        .find(|r| r.settings.path == RunPath::Monolithic && r.settings.basis == options.bases[0] && r.settings.step == h_ref)
+        .find(|r| {
+            r.settings.path == RunPath::Monolithic && r.settings.basis == options.bases[0] && r.settings.step == h_ref
+        })
         .ok_or_else(|| StudyError::Setup("the reference run is missing".into()))?;
     if let Some(why) = &reference.failure {
         return Err(StudyError::Setup(format!("the reference run failed: {why}")));
     }
     let errors = runs.iter().map(|r| errors(r, reference, full.as_ref())).collect();
-    Ok(Study {
-        scene: scene.name.clone(),
-        options: options.clone(),
-        runs,
-        errors,
-        full_order_seconds,
-        fmu_skipped,
-    })
+    Ok(Study { scene: scene.name.clone(), options: options.clone(), runs, errors, full_order_seconds, fmu_skipped })
 }
 
 /// The row of a run that did not complete.

@@ -52,7 +52,9 @@ fn csv_row(r: &RunResult, e: &RunErrors) -> String {
         r.cpu_seconds,
         r.reduction_seconds
     );
-    for v in e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]).chain(&e.t_summary_vs_fe) {
+    for v in
+        e.quantities.iter().chain([&e.temperature_field_vs_fe, &e.thermal_deformation_vs_fe]).chain(&e.t_summary_vs_fe)
+    {
         let _ = write!(s, ",{v:.6e}");
     }
     s.push(',');
@@ -148,7 +150,14 @@ pub fn markdown(study: &Study, command: &str) -> String {
     let mut s = String::new();
     let o = &study.options;
     let _ = writeln!(s, "### Study of `{}`\n", study.scene);
-    let _ = writeln!(s, "Made by `{command}`. End time {} s, sampled every {:.1e} s; {} runs on {} threads.", o.end_time, o.interval, study.runs.len(), o.threads);
+    let _ = writeln!(
+        s,
+        "Made by `{command}`. End time {} s, sampled every {:.1e} s; {} runs on {} threads.",
+        o.end_time,
+        o.interval,
+        study.runs.len(),
+        o.threads
+    );
     let _ = writeln!(
         s,
         "Reference run: the first row (richest basis, finest step). Errors are max-norm over the run, relative to the quantity's range in the reference; \"vs FE\" columns compare with the full-order FE model (Crank–Nicolson, {:.1} s CPU). CPU time is the thread CPU time of the online run; the reduction is offline and listed apart.",
@@ -171,7 +180,10 @@ pub fn markdown(study: &Study, command: &str) -> String {
             );
         }
     }
-    let _ = writeln!(s, "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE | T_max vs FE | T_mean vs FE |");
+    let _ = writeln!(
+        s,
+        "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE | T_max vs FE | T_mean vs FE |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (r, e) in study.runs.iter().zip(&study.errors) {
         let q = &e.quantities;
@@ -209,7 +221,10 @@ pub fn markdown(study: &Study, command: &str) -> String {
         let r = &study.runs[i + 1];
         let _ = writeln!(s, "- {} — worst error {}, {:.3} s CPU", settings_label(r), fmt_e(pts[i].1), r.cpu_seconds);
     }
-    let _ = writeln!(s, "\nWhat to pick (cheapest run whose error against the reference run is within the budget; settings n_f modes / n_T modes / tcm / tim / h). The last column is the same run's T_max / T_mean error against the full-order FE transient: for the temperatures the reference run is itself a reduced model, and this column says how far both may be from the FE model.\n");
+    let _ = writeln!(
+        s,
+        "\nWhat to pick (cheapest run whose error against the reference run is within the budget; settings n_f modes / n_T modes / tcm / tim / h). The last column is the same run's T_max / T_mean error against the full-order FE transient: for the temperatures the reference run is itself a reduced model, and this column says how far both may be from the FE model.\n"
+    );
     let _ = writeln!(s, "| budget | on | pick | error | CPU s | speed-up vs reference | T_max / T_mean vs FE |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for budget in [0.1, 0.01, 0.001] {

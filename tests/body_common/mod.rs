@@ -6,9 +6,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use thermoflex::fe::Sparse;
-use thermoflex::reduction::{
-    FieldRows, Invariants, InterfaceRows, PatchKind, PatchRows, PointRows, ReducedBody,
-};
+use thermoflex::reduction::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody};
 use thermoflex::scene::{Effects, Material};
 
 /// xorshift64* — deterministic test randomness without a dependency.

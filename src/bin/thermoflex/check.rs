@@ -124,11 +124,17 @@ fn vrs(fmu: &ModelExchange, scene: &Scene, rb: &ReducedBody) -> Result<Vrs, Stri
     }
     let midspan = [v("body.midspan_deflection[1]".into())?, v("body.midspan_deflection[2]".into())?];
     let heat = rb.effects.heat_conduction && rb.n_t > 0;
-    let (t_max, t_mean) = if heat { (Some(v("body.T_max".into())?), Some(v("body.T_mean".into())?)) } else { (None, None) };
+    let (t_max, t_mean) =
+        if heat { (Some(v("body.T_max".into())?), Some(v("body.T_mean".into())?)) } else { (None, None) };
     let mut thermal = Vec::new();
     if heat {
         for p in &rb.patches {
-            let spec = scene.body.patches.iter().find(|s| s.name == p.name).ok_or_else(|| format!("patch `{}` is not in the scene", p.name))?;
+            let spec = scene
+                .body
+                .patches
+                .iter()
+                .find(|s| s.name == p.name)
+                .ok_or_else(|| format!("patch `{}` is not in the scene", p.name))?;
             let (suffix, signal) = match (&p.kind, &spec.load) {
                 (PatchKind::Temperature, PatchLoad::Temperature { temperature }) => ("temperature", temperature),
                 (PatchKind::HeatFlux, PatchLoad::HeatFlux { flux }) => ("flux", flux),
@@ -138,7 +144,14 @@ fn vrs(fmu: &ModelExchange, scene: &Scene, rb: &ReducedBody) -> Result<Vrs, Stri
             thermal.push((v(format!("patch.{}.{suffix}", p.name))?, signal.clone()));
         }
     }
-    let theta = fmu.description.state_names.iter().enumerate().filter(|(_, n)| n.starts_with("theta[")).map(|(i, _)| i).collect();
+    let theta = fmu
+        .description
+        .state_names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.starts_with("theta["))
+        .map(|(i, _)| i)
+        .collect();
     Ok(Vrs { kinematics, loads, midspan, t_max, t_mean, thermal, theta })
 }
 
@@ -297,7 +310,15 @@ fn jacobian(lp: &mut Loop, t: f64, y: &[f64], scale: &[f64]) -> Result<DMatrix<f
 
 /// Run the external loop on the FMU unpacked at `unzipped`, from the monolithic model's
 /// initial configuration, over `end` seconds at step `h`.
-fn external_loop(unzipped: &Path, scene: &Scene, rb: &ReducedBody, model: &monolithic::SceneModel, rig: &Rig, end: f64, h: f64) -> Result<LoopRun, String> {
+fn external_loop(
+    unzipped: &Path,
+    scene: &Scene,
+    rb: &ReducedBody,
+    model: &monolithic::SceneModel,
+    rig: &Rig,
+    end: f64,
+    h: f64,
+) -> Result<LoopRun, String> {
     let ls = &rig.start;
     let mut fmu = ModelExchange::instantiate(unzipped, "check").map_err(|e| e.to_string())?;
     let vrs = vrs(&fmu, scene, rb)?;
@@ -389,9 +410,11 @@ fn scene_fmu(args: &Args, out: &Path, scene: &Scene, rb: &ReducedBody) -> Result
         return Ok(f.clone());
     }
     let path = out.join(format!("{}.fmu", scene.name));
-    let library = thermoflex::fmi::package::find_library()
-        .ok_or("libthermoflex.so not found next to the thermoflex executable (build the crate's cdylib: cargo build)")?;
-    thermoflex::fmi::package_body(rb, &library, &scene.name, &path, thermoflex::fmi::FmiVersion::V2).map_err(|e| e.to_string())?;
+    let library = thermoflex::fmi::package::find_library().ok_or(
+        "libthermoflex.so not found next to the thermoflex executable (build the crate's cdylib: cargo build)",
+    )?;
+    thermoflex::fmi::package_body(rb, &library, &scene.name, &path, thermoflex::fmi::FmiVersion::V2)
+        .map_err(|e| e.to_string())?;
     Ok(path)
 }
 
@@ -443,7 +466,17 @@ pub fn run(args: Args) -> Result<bool, String> {
     let k = args.joint_stiffness;
     let c = 2.0 * (k * m_s).sqrt();
     let k_rot = 1e-4 * k * l * l;
-    let rig = Rig { start: ls, r: crank_length, omega: crank_speed, e: offset, slider_mass: m_s, k, c, k_rot, c_rot: k_rot * c / k };
+    let rig = Rig {
+        start: ls,
+        r: crank_length,
+        omega: crank_speed,
+        e: offset,
+        slider_mass: m_s,
+        k,
+        c,
+        k_rot,
+        c_rot: k_rot * c / k,
+    };
     let ext = external_loop(&unzipped, &scene, &rb, &model, &rig, end, h)?;
 
     // Compare.
@@ -451,7 +484,10 @@ pub fn run(args: Args) -> Result<bool, String> {
     let mut report = Vec::new();
     let mut all_ok = true;
     println!("check `{}`: {} s simulated, step {h} s, joint stiffness {k:.3e} N/m", scene.name, end);
-    println!("  joint stretch δ = (max|F_pin| + max|F_slider|)/k = ({:.3} + {:.3}) N / k = {delta:.3e} m", ext.max_force_pin, ext.max_force_slider);
+    println!(
+        "  joint stretch δ = (max|F_pin| + max|F_slider|)/k = ({:.3} + {:.3}) N / k = {delta:.3e} m",
+        ext.max_force_pin, ext.max_force_slider
+    );
     println!("  {:<28} {:>12} {:>12}  verdict", "quantity", "max error", "tolerance");
     for (col, name) in QUANTITIES.iter().enumerate() {
         let compliance = match *name {
@@ -459,7 +495,8 @@ pub fn run(args: Args) -> Result<bool, String> {
             "rod_T_max" | "rod_T_mean" => 0.0,
             _ => continue,
         };
-        let range = mono.iter().map(|r| r[col]).fold(f64::NEG_INFINITY, f64::max) - mono.iter().map(|r| r[col]).fold(f64::INFINITY, f64::min);
+        let range = mono.iter().map(|r| r[col]).fold(f64::NEG_INFINITY, f64::max)
+            - mono.iter().map(|r| r[col]).fold(f64::INFINITY, f64::min);
         // Time discretization: generalized-α and SDIRK are both second order; at the same
         // step their difference stays well below 1e-3 of the quantity's excursion.
         let discretization = 1e-3 * range;
@@ -487,7 +524,8 @@ pub fn run(args: Args) -> Result<bool, String> {
         "agree": all_ok,
     });
     let path = out.join("check.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&json).unwrap_or_default()).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, serde_json::to_string_pretty(&json).unwrap_or_default())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     println!("  {} -> {}", if all_ok { "AGREE" } else { "DISAGREE" }, path.display());
     Ok(all_ok)
 }

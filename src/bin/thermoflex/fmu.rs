@@ -42,7 +42,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let (scene, base) = common::read_scene(args.scene.as_deref())?;
     let body = match &args.body {
         Some(p) => reduction::file::load(p).map_err(|e| e.to_string())?,
-        None => common::reduce_with_bar(&scene, &base)?.0
+        None => common::reduce_with_bar(&scene, &base)?.0,
     };
     let library = match args.library.clone().or_else(fmi::package::find_library) {
         Some(l) => l,
@@ -50,7 +50,8 @@ pub fn run(args: Args) -> Result<(), String> {
             return Err("libthermoflex.so was not found next to the executable (build it with `cargo build`) — pass it with --library".into());
         }
     };
-    let xml = fmi::package_body(&body, &library, &scene.name, &args.out, args.fmi_version).map_err(|e| e.to_string())?;
+    let xml =
+        fmi::package_body(&body, &library, &scene.name, &args.out, args.fmi_version).map_err(|e| e.to_string())?;
     if let Some(p) = &args.write_model_description {
         std::fs::write(p, &xml).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote {}", p.display());

@@ -21,7 +21,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "thermoflex", version, about = "Reduced-order thermomechanical flexible bodies: reduce, simulate, package as FMU")]
+#[command(
+    name = "thermoflex",
+    version,
+    about = "Reduced-order thermomechanical flexible bodies: reduce, simulate, package as FMU"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -40,7 +40,10 @@ pub fn run(args: Args) -> Result<(), String> {
     let effects_json: serde_json::Map<String, serde_json::Value> = effects
         .iter()
         .map(|s| {
-            (s.effect.name().to_string(), json!({ "on": s.on, "why": s.reason, "adds": if s.on { adds(s.effect) } else { "nothing".into() } }))
+            (
+                s.effect.name().to_string(),
+                json!({ "on": s.on, "why": s.reason, "adds": if s.on { adds(s.effect) } else { "nothing".into() } }),
+            )
         })
         .collect();
     let n_free_patch = body.n_t - body.n_t_modes - body.n_t_inputs;
@@ -78,18 +81,37 @@ pub fn run(args: Args) -> Result<(), String> {
         .map_err(|e| format!("cannot write {}: {e}", report_path.display()))?;
 
     println!("thermoflex reduce: {}", scene.name);
-    println!("  FE model      {} nodes, {} elements, {} structural + {} thermal dofs", report.nodes, report.elements, report.structural_dofs, report.thermal_dofs);
+    println!(
+        "  FE model      {} nodes, {} elements, {} structural + {} thermal dofs",
+        report.nodes, report.elements, report.structural_dofs, report.thermal_dofs
+    );
     println!("  effects");
     for s in &effects {
         println!("    {s}");
     }
-    println!("  coordinates   p_f: {} ({} modal + {} interface), p_T: {} ({} modal, of which {} shifted constraint modes, + {} free patch + {} prescribed inputs)", body.n_f, body.n_f_modes, body.n_f - body.n_f_modes, body.n_t, body.n_t_modes, n_t_shifted, n_free_patch, body.n_t_inputs);
+    println!(
+        "  coordinates   p_f: {} ({} modal + {} interface), p_T: {} ({} modal, of which {} shifted constraint modes, + {} free patch + {} prescribed inputs)",
+        body.n_f,
+        body.n_f_modes,
+        body.n_f - body.n_f_modes,
+        body.n_t,
+        body.n_t_modes,
+        n_t_shifted,
+        n_free_patch,
+        body.n_t_inputs
+    );
     println!("  mass          {:.6} kg", body.invariants.mass);
     if !body.frequencies_hz.is_empty() {
-        println!("  frequencies   {} Hz", body.frequencies_hz.iter().map(|f| format!("{f:.1}")).collect::<Vec<_>>().join(", "));
+        println!(
+            "  frequencies   {} Hz",
+            body.frequencies_hz.iter().map(|f| format!("{f:.1}")).collect::<Vec<_>>().join(", ")
+        );
     }
     if !body.time_constants_s.is_empty() {
-        println!("  time consts   {} s", body.time_constants_s.iter().map(|t| format!("{t:.4}")).collect::<Vec<_>>().join(", "));
+        println!(
+            "  time consts   {} s",
+            body.time_constants_s.iter().map(|t| format!("{t:.4}")).collect::<Vec<_>>().join(", ")
+        );
     }
     for (stage, t) in &report.stage_seconds {
         println!("  {:<38} {:>8.3} s", stage.label(), t);

@@ -47,7 +47,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let out = common::out_dir(args.out.as_deref(), &scene)?;
     let rb = match &args.body {
         Some(path) => reduction::file::load(path).map_err(|e| e.to_string())?,
-        None => common::reduce_with_bar(&scene, &base)?.0
+        None => common::reduce_with_bar(&scene, &base)?.0,
     };
     let model = monolithic::build(&scene, &rb).map_err(|e| e.to_string())?;
     let mut solver = monolithic::solver(&scene, &model).map_err(|e| e.to_string())?;
@@ -67,12 +67,13 @@ pub fn run(args: Args) -> Result<(), String> {
     let snapshots = ContourSchedule::new(model.crank_speed, scene.solver.end_time);
     let mut panels: Vec<Snapshot> = Vec::new();
 
-    let record = |solver: &GeneralizedAlpha, csv: &mut HistoryWriter, history: &mut Vec<[f64; 8]>| -> Result<(), String> {
-        let s = monolithic::sample(&model, solver);
-        csv.write_row(&s).map_err(|e| e.to_string())?;
-        history.push(s);
-        Ok(())
-    };
+    let record =
+        |solver: &GeneralizedAlpha, csv: &mut HistoryWriter, history: &mut Vec<[f64; 8]>| -> Result<(), String> {
+            let s = monolithic::sample(&model, solver);
+            csv.write_row(&s).map_err(|e| e.to_string())?;
+            history.push(s);
+            Ok(())
+        };
     record(&solver, &mut csv, &mut history)?;
     if vtk_frames > 0 {
         pvd.push(write_frame(&vtk_dir, 0, &model.rod, &rb, &solver)?);
@@ -131,7 +132,8 @@ pub fn run(args: Args) -> Result<(), String> {
         .enumerate()
         .skip(1)
         .map(|(j, name)| {
-            let (lo, hi) = history.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r[j]), hi.max(r[j])));
+            let (lo, hi) =
+                history.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r[j]), hi.max(r[j])));
             (name.to_string(), json!({ "min": lo, "max": hi, "final": history.last().map(|r| r[j]) }))
         })
         .collect();
@@ -153,8 +155,16 @@ pub fn run(args: Args) -> Result<(), String> {
     });
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json"))
         .map_err(|e| format!("cannot write summary.json: {e}"))?;
-    println!("thermoflex simulate: {} — {} steps of {h} s to t = {simulated:.4} s", scene.name, (simulated / h).round());
-    println!("  wall {wall_s:.2} s ({:.2} s per simulated s, {:.1} µs per step), Newton {iterations} iterations, {jacobian_updates} matrix updates", wall_s / simulated.max(1e-300), 1e6 * wall_s / (simulated / h).max(1.0));
+    println!(
+        "thermoflex simulate: {} — {} steps of {h} s to t = {simulated:.4} s",
+        scene.name,
+        (simulated / h).round()
+    );
+    println!(
+        "  wall {wall_s:.2} s ({:.2} s per simulated s, {:.1} µs per step), Newton {iterations} iterations, {jacobian_updates} matrix updates",
+        wall_s / simulated.max(1e-300),
+        1e6 * wall_s / (simulated / h).max(1.0)
+    );
     if let Some(last) = history.last() {
         for (name, v) in QUANTITIES.iter().zip(last).skip(1) {
             println!("  {name:<26} {v:>14.6e}");
@@ -169,7 +179,13 @@ pub fn run(args: Args) -> Result<(), String> {
 
 /// One VTK frame: the rod's deformed shape (global), its displacement relative to the
 /// undeformed body at the current pose, and its temperature.
-fn write_frame(dir: &Path, k: usize, rod: &FlexibleBody, rb: &ReducedBody, solver: &GeneralizedAlpha) -> Result<PvdEntry, String> {
+fn write_frame(
+    dir: &Path,
+    k: usize,
+    rod: &FlexibleBody,
+    rb: &ReducedBody,
+    solver: &GeneralizedAlpha,
+) -> Result<PvdEntry, String> {
     let c = solver.config(ROD);
     let points = rod.nodal_positions(&c);
     let a = c.rot.to_rotation_matrix();
@@ -181,7 +197,11 @@ fn write_frame(dir: &Path, k: usize, rod: &FlexibleBody, rb: &ReducedBody, solve
             [p[0] - rigid.x, p[1] - rigid.y, p[2] - rigid.z]
         })
         .collect();
-    let temperature = if rod.n_t() > 0 { rod.nodal_temperatures(c.p_t) } else { vec![rb.material.reference_temperature; points.len()] };
+    let temperature = if rod.n_t() > 0 {
+        rod.nodal_temperatures(c.p_t)
+    } else {
+        vec![rb.material.reference_temperature; points.len()]
+    };
     let grid = UnstructuredGrid {
         points,
         cells: rb.field.cells.iter().map(|(t, n)| CellBlock { vtk_type: *t, nodes: n.clone() }).collect(),
@@ -207,8 +227,18 @@ fn write_plots(out: &Path, history: &[[f64; 8]]) -> Result<(), String> {
         "deflection (mm)",
         &[("y", &series(3, 1e3)), ("z", &series(4, 1e3))],
     )?;
-    plot("rod_elongation.png", "Rod elongation (joint-to-joint distance change)", "elongation (µm)", &[("elongation", &series(5, 1e6))])?;
-    plot("rod_temperatures.png", "Rod temperature", "T (K)", &[("T_max", &series(6, 1.0)), ("T_mean", &series(7, 1.0))])?;
+    plot(
+        "rod_elongation.png",
+        "Rod elongation (joint-to-joint distance change)",
+        "elongation (µm)",
+        &[("elongation", &series(5, 1e6))],
+    )?;
+    plot(
+        "rod_temperatures.png",
+        "Rod temperature",
+        "T (K)",
+        &[("T_max", &series(6, 1.0)), ("T_mean", &series(7, 1.0))],
+    )?;
     Ok(())
 }
 
@@ -250,7 +280,8 @@ struct Snapshot {
 impl Snapshot {
     fn take(angle: f64, rod: &FlexibleBody, solver: &GeneralizedAlpha) -> Snapshot {
         let c = solver.config(ROD);
-        let temperatures = if rod.n_t() > 0 { rod.nodal_temperatures(c.p_t) } else { vec![0.0; rod.nodal_positions(&c).len()] };
+        let temperatures =
+            if rod.n_t() > 0 { rod.nodal_temperatures(c.p_t) } else { vec![0.0; rod.nodal_positions(&c).len()] };
         let pin = rod.marker(0, &c).position;
         let names = ["θ = 0", "θ = π/2", "θ = π", "θ = 3π/2"];
         let k = ((angle / FRAC_PI_2).round() as usize).min(3);
