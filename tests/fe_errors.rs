@@ -84,7 +84,8 @@ fn wrong_node_count_and_out_of_range_nodes() {
 #[test]
 fn bad_materials_name_the_value() {
     let mesh = cube(ElementKind::Hex8);
-    let cases: [(fn(&mut Material), &str); 7] = [
+    type Case = (fn(&mut Material), &'static str);
+    let cases: [Case; 7] = [
         (|m| m.youngs_modulus = 0.0, "Young's modulus E = 0"),
         (|m| m.poisson_ratio = 0.5, "Poisson's ratio ν = 0.5"),
         (|m| m.poisson_ratio = -1.0, "Poisson's ratio ν = -1"),

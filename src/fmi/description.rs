@@ -1,6 +1,6 @@
 //! The FMI 2.0 `modelDescription.xml`, generated from the model's variable table: both the
-//! ModelExchange and CoSimulation elements, units, ModelVariables (index = value reference
-//! + 1) and the ModelStructure with Outputs, Derivatives and InitialUnknowns and their
+//! ModelExchange and CoSimulation elements, units, ModelVariables (index = value
+//! reference + 1) and the ModelStructure with Outputs, Derivatives and InitialUnknowns and their
 //! dependencies (see [`Model::derivative_deps`] and [`Model::output_deps`]).
 
 use super::MODEL_IDENTIFIER;

@@ -1,4 +1,4 @@
-//! The spatial slider-crank of DESIGN section 7, with any body as connecting rod.
+//! The spatial slider-crank, with any body as connecting rod.
 //!
 //! Geometry convention: the crank turns about the global x axis through the origin, its pin
 //! at (0, 0, r) at t = 0, at constant speed Ω (a rotational driver, φ = Ω t, positive about
@@ -42,7 +42,7 @@ pub fn slider_crank(
 ) -> Result<Mechanism, MechanismError> {
     let MechanismSpec::SliderCrank { crank_length: r, crank_speed: omega, offset: e, slider_mass, crank_mass } = *spec;
     let bad = |m: String| Err(MechanismError::Invalid(format!("slider-crank: {m}")));
-    if !(r > 0.0 && r.is_finite()) || !(e >= 0.0 && e.is_finite()) || !omega.is_finite() {
+    if !(r > 0.0 && r.is_finite() && e >= 0.0 && e.is_finite() && omega.is_finite()) {
         return bad(format!("crank length {r} m, offset {e} m, speed {omega} rad/s must be finite, r > 0"));
     }
     if !(crank_mass > 0.0 && crank_mass.is_finite()) {

@@ -34,6 +34,7 @@ macro_rules! with_n {
             let $m = 6;
             $body
         } else {
+            #[allow(clippy::redundant_locals)] // the same name in both arms keeps $body one expression
             let $m = $n;
             $body
         }

@@ -62,7 +62,7 @@ pub fn run(args: Args) -> Result<(), String> {
     if vtk_frames > 0 {
         std::fs::create_dir_all(&vtk_dir).map_err(|e| format!("cannot create {}: {e}", vtk_dir.display()))?;
     }
-    let vtk_every = if vtk_frames > 0 { (n_steps / vtk_frames).max(1) } else { usize::MAX };
+    let vtk_every = n_steps.checked_div(vtk_frames).map_or(usize::MAX, |k| k.max(1));
     let mut pvd = Vec::new();
     let snapshots = ContourSchedule::new(model.crank_speed, scene.solver.end_time);
     let mut panels: Vec<Snapshot> = Vec::new();
