@@ -1,9 +1,7 @@
 //! The committed C header is current, and the library exports every FMI 2.0 and FMI 3.0
 //! function.
 
-#[allow(dead_code)]
-#[path = "../build.rs"]
-mod build_script;
+use crate::header_gen;
 
 use std::path::Path;
 
@@ -137,13 +135,14 @@ const FMI3_FUNCTIONS: [&str; 75] = [
 #[test]
 fn committed_header_is_current() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = build_script::generate_header(dir).expect("cbindgen generates the header");
-    let tmp = std::env::temp_dir().join(format!("thermoflex-header-{}.h", std::process::id()));
-    std::fs::write(&tmp, &text).unwrap();
-    let fresh = std::fs::read_to_string(&tmp).unwrap();
-    let _ = std::fs::remove_file(&tmp);
+    // Generated into memory, never over the committed file, so a stale header fails here.
+    let fresh = header_gen::generate_header(dir).expect("cbindgen generates the header");
+    let fresh = String::from_utf8(fresh).expect("the header is UTF-8");
     let committed = std::fs::read_to_string(dir.join("include/thermoflex.h")).expect("include/thermoflex.h exists");
-    assert!(fresh == committed, "include/thermoflex.h is stale: run `cargo build` and commit it");
+    assert!(
+        fresh == committed,
+        "include/thermoflex.h is stale: run `cargo run --example generate_header` and commit it"
+    );
     for f in FMI2_FUNCTIONS.iter().chain(&FMI3_FUNCTIONS) {
         assert!(committed.contains(&format!("{f}(")), "{f} is not declared in the header");
     }

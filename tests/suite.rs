@@ -8,6 +8,7 @@ mod body_common;
 mod eigen_common;
 mod fe_common;
 mod fmi_common;
+mod header_gen;
 mod mech_common;
 mod mech_rod_common;
 
