@@ -1,4 +1,4 @@
-//! Build the default scene (the heated slider-crank of DESIGN section 7) in Rust code, check
+//! Build the default scene (the heated slider-crank of docs/theory.md, "The slider-crank builder") in Rust code, check
 //! it is the same scene as `scenes/slider_crank_heated.toml`, and print a summary line.
 //!
 //! Run with `cargo run --example build_scene`.

@@ -1,5 +1,5 @@
 //! Hard cases of the monolithic slider-crank with the real reduced connecting rod
-//! (DESIGN section 10, issue 3): energy balance of the elastic rod, crank speed near the
+//! (issue 3): energy balance of the elastic rod, crank speed near the
 //! first bending resonance, a fine mesh with high modes and a large step, a thermal shock,
 //! passage through the extreme slider positions, and a long run of 1,000 revolutions.
 //!
@@ -402,7 +402,7 @@ fn undriven_elastic_slider_crank_conserves_energy() {
 
 /// The undriven elastic slider-crank at step `h`: max |E − E0| / E0 over 0.02 s.
 fn undriven_slider_crank_drift(h: f64) -> f64 {
-    // The slider-crank of DESIGN section 7 without its driver: the crank starts at
+    // The default slider-crank without its driver: the crank starts at
     // 150 rad/s and turns freely, the elastic rod without damping; a conservative system,
     // so kinetic plus strain energy must stay constant (isolates the joints on the rod's
     // markers from the driver's work).

@@ -47,7 +47,7 @@ fn rigid_rod_slider_follows_closed_form() {
     // bound 1e-9 m, four orders below the 0.13 m stroke's smallest digit of interest.
     eprintln!("max |x_s − closed form| = {err:e} m");
     assert!(err < 1e-9, "slider position error {err:e} m");
-    // The stroke of DESIGN section 7 (sampled at 419 points per revolution: the extremes
+    // The closed-form stroke (sampled at 419 points per revolution: the extremes
     // are missed by at most ½ x_s'' (Ω h/Ω)² ≈ 1e-6 m).
     let stroke = x_max - x_min;
     assert!((stroke - 0.1300).abs() < 1e-4, "stroke {stroke}");

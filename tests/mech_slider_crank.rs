@@ -1,4 +1,4 @@
-//! The rigid spatial slider-crank (DESIGN section 7) against its closed form
+//! The rigid spatial slider-crank against its closed form
 //! x_s(φ) = √(L² − e² − r² + 2 e r sin φ), second-order convergence, the dead centres, a
 //! long run, and errors for absurd steps and impossible geometry.
 
@@ -50,7 +50,7 @@ fn initial_state_is_consistent() {
     assert!((s.poses()[SLIDER].r.x - x_s(0.0)).abs() < 1e-13);
     assert!((s.velocities()[k] - x_s_dot(0.0)).abs() < 1e-10);
     assert!((s.accelerations()[k] - x_s_ddot(0.0)).abs() < 1e-7 * x_s_ddot(0.0).abs());
-    // Rigid stroke of DESIGN section 7.
+    // Rigid closed-form stroke.
     assert!((x_s(PI / 2.0) - x_s(-PI / 2.0) - 0.1300).abs() < 5e-5);
     // Rod body x axis along the rod, marker 0 at the crank pin.
     let rod = s.poses()[ROD].clone();

@@ -1,5 +1,5 @@
 //! The scene files in scenes/ parse and validate, round-trip through TOML, and their effects
-//! are inferred as DESIGN section 3 says.
+//! are inferred as docs/scenes.md (`[effects]`) says.
 
 use std::path::{Path, PathBuf};
 use thermoflex::scene::{

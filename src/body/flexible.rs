@@ -1,4 +1,4 @@
-//! The FFRF flexible body (seed eq. 3, weakly coupled form of DESIGN section 6): mass
+//! The FFRF flexible body (seed eq. 3, weakly coupled form of docs/theory.md): mass
 //! matrix, quadratic velocity vector, elastic, thermal-stress, damping and gravity forces,
 //! and the interface markers, all evaluated from the inertia invariants at a cost of O(n²)
 //! in the number of reduced coordinates and nothing per FE node.

@@ -1,4 +1,4 @@
-//! The reduced heat equation `C̄_TT ṗ_T + K̄_TT p_T = Q̄_T(t)` of a body (DESIGN section 6),
+//! The reduced heat equation `C̄_TT ṗ_T + K̄_TT p_T = Q̄_T(t)` of a body (docs/theory.md, "Reduced heat equation"),
 //! written as a first-order system in states that never need an input derivative.
 //!
 //! p_T splits into state coordinates `s` (thermal modes and free patch coordinates) and the

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 
 /// A first-order system ż = f(t, z) attached to one body, with output p_T(t, z).
 ///
-/// The weakly coupled thermomechanical form (DESIGN section 6) makes f independent of the
+/// The weakly coupled thermomechanical form (docs/theory.md, "Weakly coupled form") makes f independent of the
 /// mechanical state, so the solver only needs ∂f/∂z, taken to be constant (the reduced
 /// heat equation is linear); prescribed patch temperatures enter through `t` in `rate` and
 /// `p_t`, never through their derivative.

@@ -1,7 +1,7 @@
 //! The project's own eigensolver for the lowest eigenpairs of a sparse symmetric-definite
 //! pencil `K v = λ M v` (K symmetric positive semi-definite, M symmetric positive
 //! definite): the fixed-interface structural modes (K_ii, M_ii) and thermal modes
-//! (K_T,ii + H_ii, C_ii) of the Craig-Bampton reduction (DESIGN section 5).
+//! (K_T,ii + H_ii, C_ii) of the Craig-Bampton reduction (docs/theory.md, "Thermal modes").
 //!
 //! Method (sparse path): shift-invert block Lanczos on a faer sparse Cholesky of
 //! `K − σM`, with full M-reorthogonalisation and thick restarts.

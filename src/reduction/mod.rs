@@ -1,4 +1,4 @@
-//! The thermomechanical Craig-Bampton reduction (seed eqs. 1–2, DESIGN section 5) and the
+//! The thermomechanical Craig-Bampton reduction (seed eqs. 1–2; docs/theory.md, "Reduction") and the
 //! reduced body it produces.
 //!
 //! * [`eigen`] — the project's shift-invert block Lanczos eigensolver on a sparse Cholesky,

@@ -1,4 +1,4 @@
-//! Effect selection: which physical effects a scene calls for (DESIGN section 3). An effect
+//! Effect selection: which physical effects a scene calls for. An effect
 //! that is off adds no coordinates and no terms.
 //!
 //! Each effect is either *inferred* from what the scene declares or *forced* on/off by the
@@ -11,7 +11,7 @@
 use super::Scene;
 use serde::{Deserialize, Serialize};
 
-/// One physical effect of DESIGN section 3.
+/// One physical effect a scene can switch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Effect {
@@ -25,7 +25,7 @@ pub enum Effect {
 }
 
 impl Effect {
-    /// Every effect, in the order of DESIGN section 3 (and of reports).
+    /// Every effect, in the order of docs/scenes.md's `[effects]` table (and of reports).
     pub const ALL: [Effect; 7] = [
         Effect::Elasticity,
         Effect::HeatConduction,
@@ -102,7 +102,7 @@ impl std::fmt::Display for EffectStatus {
 impl Effects {
     /// Infer the effects from the scene, then apply the scene's forced switches.
     ///
-    /// Inference (DESIGN section 3):
+    /// Inference:
     /// - elasticity: on unless `body.rigid` (a rigid body has no p_f, whatever is forced);
     /// - heat conduction: on when the body has a thermal patch;
     /// - thermal expansion: on when heat conduction is on and the body is not rigid. It

@@ -150,7 +150,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// Structural steel as in the default scene (DESIGN section 7).
+    /// Structural steel as in the default scene.
     pub fn steel() -> Self {
         Material {
             youngs_modulus: 200e9,
@@ -322,7 +322,7 @@ pub enum FrameSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum MechanismSpec {
-    /// The spatial slider-crank of DESIGN section 7: a rigid crank about the global x axis
+    /// The spatial slider-crank: a rigid crank about the global x axis
     /// through the origin (pin at (0, 0, r) at t = 0), the flexible body as connecting rod
     /// (its first interface at the crank pin through a spherical joint, its second at the
     /// slider through a universal joint), and a slider on a rail parallel to x at

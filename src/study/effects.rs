@@ -1,4 +1,4 @@
-//! The effects' price list: for a scene, each effect of DESIGN section 3 switched on and off
+//! The effects' price list: for a scene, each effect switched on and off
 //! (through `scene.effects`), with the coordinates it adds, the cost of one derivative
 //! evaluation of the flexible body (mass matrix and generalized forces), the wall time per
 //! simulated second of the monolithic run, and how much each answer moves when the effect

@@ -1,4 +1,4 @@
-//! What accuracy costs in time (DESIGN section 9): the work-precision study of a scene.
+//! What accuracy costs in time: the work-precision study of a scene.
 //!
 //! A study sweeps the reduction basis (structural modes, thermal modes, thermal constraint
 //! modes, thermally induced modes) and the monolithic time step, runs each setting, and

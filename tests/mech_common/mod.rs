@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use thermoflex::body::{Body, Config, Marker, RigidBody};
 use thermoflex::scene::MechanismSpec;
 
-/// Rod length L, crank radius r, offset e, crank speed Ω of DESIGN section 7.
+/// Rod length L, crank radius r, offset e, crank speed Ω of the default slider-crank.
 pub const L: f64 = 0.30;
 pub const R: f64 = 0.15;
 pub const E: f64 = 0.10;

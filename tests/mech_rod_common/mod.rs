@@ -1,6 +1,6 @@
 //! Shared helpers of the tests on the real reduced connecting rod (tests/mech_rod_*.rs):
 //! loading a scene file from scenes/, reducing it, building the monolithic model and
-//! stepping it, plus the closed-form slider-crank kinematics of DESIGN section 7.
+//! stepping it, plus the closed-form slider-crank kinematics (x_s = √(L² − e² − r² + 2 e r sin φ)).
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};

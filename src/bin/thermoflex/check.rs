@@ -4,7 +4,7 @@
 //! same scene; the two are compared per quantity (max error, tolerance, verdict), printed,
 //! saved to `DIR/check.json`, and the command fails when any quantity disagrees.
 //!
-//! The external loop (DESIGN sections 7 and 8): the host owns the driven crank (pin at
+//! The external loop (docs/theory.md, "External loop"): the host owns the driven crank (pin at
 //! (0, −r sin φ, r cos φ), φ = Ω t) and the slider (states x_s, v_s on the rail y = −e,
 //! z = 0, mass from the scene). Stiff spring-dampers stand in for the joints: a 3D one
 //! between the rod's marker 1 and the pin (spherical joint), a 3D one between marker 2 and
