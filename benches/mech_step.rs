@@ -6,7 +6,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use thermoflex::body::Body;
-use thermoflex::mechanism::slider_crank;
+use thermoflex::model::slider_crank;
 use thermoflex::solver::{GeneralizedAlpha, SolverOptions};
 
 #[path = "../tests/mech_common/mod.rs"]

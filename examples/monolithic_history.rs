@@ -7,7 +7,7 @@
 //! very same rod). Prints the wall time of the run (reduction excluded) on stdout.
 
 use std::io::Write;
-use thermoflex::mechanism::monolithic::{self, QUANTITIES};
+use thermoflex::model::monolithic::{self, QUANTITIES};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

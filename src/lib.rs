@@ -17,6 +17,7 @@
 //! | body | [`body`] | the FFRF flexible body and the rigid body |
 //! | mechanism | [`mechanism`] | joints, drivers, the monolithic constrained system |
 //! | solver | [`solver`] | time integrators |
+//! | model | [`model`] | scene + reduced bodies → one runnable, named system; probes; the monolithic run |
 //! | FMI | [`fmi`] | FMI 2 / FMI 3 C ABI over a model core, model description, FMU packaging |
 //! | output | [`output`] | CSV, VTK, plots |
 //! | study | [`study`] | what accuracy costs in time: work-precision sweep, effects' price list |
@@ -28,6 +29,7 @@ pub mod fe;
 pub mod fmi;
 mod kernels;
 pub mod mechanism;
+pub mod model;
 pub mod output;
 pub mod reduction;
 pub mod scene;

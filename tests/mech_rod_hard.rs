@@ -9,8 +9,8 @@
 use crate::mech_rod_common;
 use mech_rod_common::*;
 use std::f64::consts::PI;
-use thermoflex::mechanism::monolithic::{self, SceneModel};
-use thermoflex::mechanism::{ROD, SLIDER};
+use thermoflex::model::monolithic::{self, SceneModel};
+use thermoflex::model::{ROD, SLIDER};
 use thermoflex::reduction::ReducedBody;
 use thermoflex::scene::{MechanismSpec, MeshSource, PatchLoad, Scene, Signal};
 use thermoflex::solver::GeneralizedAlpha;
@@ -641,9 +641,9 @@ fn newton_tolerance_error_and_cost() {
     let end = 0.02;
     let mut run = |h: f64, rtol: f64| {
         scene.solver.step = h;
-        scene.solver.newton_rtol = rtol;
+        scene.solver.newton_rtol = Some(rtol);
         // The tight runs tighten the absolute part too (1e-11 would bound them).
-        scene.solver.newton_atol = if rtol < 1e-9 { 1e-14 } else { 1e-11 };
+        scene.solver.newton_atol = Some(if rtol < 1e-9 { 1e-14 } else { 1e-11 });
         let mut s = monolithic::solver(&scene, &model).unwrap();
         let mut samples = Vec::new();
         let every = (1e-4 / h).round() as usize;

@@ -5,8 +5,8 @@
 use crate::mech_rod_common;
 use mech_rod_common::*;
 use std::f64::consts::PI;
-use thermoflex::mechanism::monolithic;
-use thermoflex::mechanism::{ROD, SLIDER};
+use thermoflex::model::monolithic;
+use thermoflex::model::{ROD, SLIDER};
 
 #[test]
 fn rigid_rod_slider_follows_closed_form() {

@@ -7,7 +7,8 @@ use mech_common::*;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 use thermoflex::body::RigidBody;
-use thermoflex::mechanism::{Mechanism, ROD, SLIDER, slider_crank};
+use thermoflex::mechanism::Mechanism;
+use thermoflex::model::{ROD, SLIDER, slider_crank};
 use thermoflex::solver::{GeneralizedAlpha, SolverError, SolverOptions, Tangent};
 
 const PERIOD: f64 = 2.0 * PI / OMEGA;

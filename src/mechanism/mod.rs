@@ -10,12 +10,9 @@
 //! See docs/theory.md, "Mechanism and integrator".
 
 mod joints;
-pub mod monolithic;
-mod slider_crank;
 mod thermal;
 
 pub use joints::{AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, RotationalDriver};
-pub use slider_crank::{CRANK, ROD, SLIDER, slider_crank};
 pub use thermal::FirstOrder;
 
 use crate::body::{Body, Config, Marker};

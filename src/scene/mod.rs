@@ -437,12 +437,12 @@ pub struct SolverSettings {
     /// Newton tolerances: a step has converged when every component of the estimated
     /// remaining correction of Δq is within `newton_atol` + `newton_rtol` ‖Δq‖∞ (m, rad and
     /// p_f units; see `solver::SolverOptions`; docs/performance.md measures the Newton
-    /// error they leave and what they cost).
-    #[serde(default = "default_newton_rtol")]
-    pub newton_rtol: f64,
+    /// error they leave and what they cost). Unset: the solver's defaults (1e-9 and 1e-11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub newton_rtol: Option<f64>,
     /// The absolute part of the Newton tolerance (see `newton_rtol`).
-    #[serde(default = "default_newton_atol")]
-    pub newton_atol: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub newton_atol: Option<f64>,
 }
 
 fn default_end_time() -> f64 {
@@ -454,12 +454,6 @@ fn default_step() -> f64 {
 fn default_rho_inf() -> f64 {
     0.8
 }
-fn default_newton_rtol() -> f64 {
-    crate::solver::SolverOptions::default().rtol
-}
-fn default_newton_atol() -> f64 {
-    crate::solver::SolverOptions::default().atol
-}
 
 impl Default for SolverSettings {
     fn default() -> Self {
@@ -467,8 +461,8 @@ impl Default for SolverSettings {
             end_time: default_end_time(),
             step: default_step(),
             rho_inf: default_rho_inf(),
-            newton_rtol: default_newton_rtol(),
-            newton_atol: default_newton_atol(),
+            newton_rtol: None,
+            newton_atol: None,
         }
     }
 }

@@ -402,7 +402,11 @@ impl Checker {
         }
         // Looser than 1e-3 of the step's increment, the Newton error would rival the
         // integrator's own.
-        self.positive_at_most("solver.newton_rtol", v.newton_rtol, "Newton relative tolerance", 1e-3);
-        self.positive_at_most("solver.newton_atol", v.newton_atol, "Newton absolute tolerance", 1e-6);
+        if let Some(rtol) = v.newton_rtol {
+            self.positive_at_most("solver.newton_rtol", rtol, "Newton relative tolerance", 1e-3);
+        }
+        if let Some(atol) = v.newton_atol {
+            self.positive_at_most("solver.newton_atol", atol, "Newton absolute tolerance", 1e-6);
+        }
     }
 }

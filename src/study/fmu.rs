@@ -12,7 +12,7 @@
 //! however tight the tolerance; each row reports that stretch.
 
 use super::{Basis, RunPath, RunResult, RunSettings, n_states, reduce_basis};
-use crate::mechanism::monolithic;
+use crate::model::monolithic;
 use crate::scene::Scene;
 use nalgebra::DVector;
 use std::path::{Path, PathBuf};

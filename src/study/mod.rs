@@ -18,7 +18,7 @@ pub mod fmu;
 pub mod full_order;
 pub mod report;
 
-use crate::mechanism::monolithic::{self, RunError};
+use crate::model::monolithic::{self, RunError};
 use crate::reduction::{self, ReducedBody};
 use crate::scene::{PatchLoad, Scene};
 use nalgebra::DVector;
@@ -302,7 +302,7 @@ pub fn run_monolithic(
     let field = |p_t: &[f64]| &rb.field.temperature * DVector::from_column_slice(p_t);
     let mut temperatures = Vec::new();
     if thermal {
-        temperatures.push(field(solver.config(crate::mechanism::ROD).p_t));
+        temperatures.push(field(solver.config(crate::model::ROD).p_t));
     }
     for _ in 0..n_samples {
         for _ in 0..per_sample {
@@ -310,11 +310,11 @@ pub fn run_monolithic(
         }
         samples.push(monolithic::sample(&model, &solver));
         if thermal {
-            temperatures.push(field(solver.config(crate::mechanism::ROD).p_t));
+            temperatures.push(field(solver.config(crate::model::ROD).p_t));
         }
     }
     let cpu_seconds = thread_cpu_seconds() - t0;
-    let final_p_t = solver.config(crate::mechanism::ROD).p_t.to_vec();
+    let final_p_t = solver.config(crate::model::ROD).p_t.to_vec();
     let static_deformation =
         if thermal { full_order::reduced_static_deformation(rb, &final_p_t) } else { DVector::zeros(0) };
     Ok(RunResult {

@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use thermoflex::mechanism::monolithic::{self, SceneModel};
+use thermoflex::model::monolithic::{self, SceneModel};
 use thermoflex::reduction::{self, ReducedBody};
 use thermoflex::scene::{self, Scene};
 

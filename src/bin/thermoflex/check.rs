@@ -27,7 +27,7 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use thermoflex::fmi::host::{self, ModelExchange};
-use thermoflex::mechanism::monolithic::{self, QUANTITIES};
+use thermoflex::model::monolithic::{self, QUANTITIES};
 use thermoflex::reduction::{PatchKind, ReducedBody};
 use thermoflex::scene::{MechanismSpec, PatchLoad, Scene, Signal};
 

@@ -4,8 +4,8 @@
 //! `simulate`, `check` and `study` compare.
 
 use super::slider_crank::{ROD, SLIDER, slider_crank};
-use super::{FirstOrder, Mechanism, MechanismError};
 use crate::body::{FlexibleBody, ThermalInputs, ThermalModel};
+use crate::mechanism::{FirstOrder, Mechanism, MechanismError};
 use crate::reduction::{PatchKind, ReducedBody};
 use crate::scene::{MechanismSpec, PatchLoad, Scene, Signal};
 use crate::solver::{GeneralizedAlpha, SolverError, SolverOptions};
@@ -177,8 +177,14 @@ pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {
 
 /// Create the scene's integrator (generalized-α with the scene's step and ρ∞).
 pub fn solver<'m>(scene: &Scene, model: &'m SceneModel) -> Result<GeneralizedAlpha<'m>, RunError> {
-    let opts =
-        SolverOptions { rtol: scene.solver.newton_rtol, atol: scene.solver.newton_atol, ..SolverOptions::default() };
+    let opts = {
+        let d = SolverOptions::default();
+        SolverOptions {
+            rtol: scene.solver.newton_rtol.unwrap_or(d.rtol),
+            atol: scene.solver.newton_atol.unwrap_or(d.atol),
+            ..d
+        }
+    };
     Ok(GeneralizedAlpha::new(&model.mechanism, scene.solver.step, scene.solver.rho_inf, opts)?)
 }
 

@@ -11,8 +11,8 @@
 //! the offset); its rod-side axis is the rod's body y axis, chosen at t = 0 as z × u₀ (u₀
 //! the rod direction), so the rod never passes the gimbal-lock direction (|u · z| ≤ r/L).
 
-use super::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
 use crate::body::{Body, Config, RigidBody};
+use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
 use crate::scene::MechanismSpec;
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
