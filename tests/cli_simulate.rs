@@ -111,3 +111,36 @@ fn a_failing_run_reports_the_time_and_keeps_its_output() {
     assert_eq!(summary["completed"], false);
     assert!(summary["error"].as_str().unwrap().len() > 10);
 }
+
+#[test]
+fn general_scene_writes_probe_history_plots_and_summary() {
+    let out = temp("four-bar");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/four_bar_rigid.toml");
+    let run = simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &out);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let h = read_history(&out.join("history.csv")).unwrap();
+    // `time` and the probe names; a vector probe without a component gives three columns.
+    for col in ["time", "crank_angle", "rocker_angle", "coupler_rocker_pin.x", "coupler_rocker_pin.z", "motor_torque"] {
+        assert!(h.column(col).is_some(), "column {col}");
+    }
+    assert_eq!(h.column("time").unwrap().len(), 101);
+    for png in ["crank_angle.png", "rocker_angle.png", "coupler_rocker_pin.png"] {
+        assert!(out.join(png).is_file(), "{png}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let bodies: Vec<(String, String)> = summary["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| (b["name"].as_str().unwrap().to_string(), b["kind"].as_str().unwrap().to_string()))
+        .collect();
+    let rigid = |n: &str| (n.to_string(), "rigid".to_string());
+    assert_eq!(bodies, vec![rigid("crank"), rigid("coupler"), rigid("rocker")]);
+    assert_eq!(summary["completed"], true);
+    assert_eq!(summary["probes"]["rocker_angle"]["unit"], "rad");
+    // A bad override names the option.
+    let bad = simulate(&[scene.to_str().unwrap(), "--step", "-1"], &temp("four-bar-bad"));
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--step"), "{}", String::from_utf8_lossy(&bad.stderr));
+}

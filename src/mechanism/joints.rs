@@ -56,6 +56,8 @@ pub enum JointKind {
     Cylindrical,
     /// Cylindrical plus x_a ⟂ y_b (no relative rotation): slide along z_a (5 equations).
     Prismatic,
+    /// Spherical plus z_a ⟂ x_b, z_a ⟂ y_b, x_a ⟂ y_b: no relative motion (6 equations).
+    Fixed,
 }
 
 impl JointKind {
@@ -65,6 +67,7 @@ impl JointKind {
             JointKind::Spherical => 3,
             JointKind::Universal { .. } | JointKind::Cylindrical => 4,
             JointKind::Revolute | JointKind::Prismatic => 5,
+            JointKind::Fixed => 6,
         }
     }
 }
@@ -262,10 +265,13 @@ impl Rows<'_> {
                 (0..3).for_each(|i| self.position(ka, kb, i));
                 self.dot1(ka, axis_a, kb, axis_b);
             }
-            JointKind::Revolute => {
+            JointKind::Revolute | JointKind::Fixed => {
                 (0..3).for_each(|i| self.position(ka, kb, i));
                 self.dot1(ka, &z, kb, &x);
                 self.dot1(ka, &z, kb, &y);
+                if *kind == JointKind::Fixed {
+                    self.dot1(ka, &x, kb, &y);
+                }
             }
             JointKind::Cylindrical | JointKind::Prismatic => {
                 self.dot1(ka, &z, kb, &x);

@@ -3,16 +3,19 @@
 //!
 //! The writers are independent of the physics: they take plain data (column names and rows,
 //! points and cells, `(x, y)` series, node positions and temperatures), so every stage can
-//! use them and tests can check them on small hand-made inputs.
+//! use them and tests can check them on small hand-made inputs. [`RunFiles`] is the
+//! observer that writes a model run's history, plots and summary with them.
 
 pub mod contour;
 pub mod csv;
 pub mod plot;
+mod run_files;
 pub mod vtk;
 
 pub use contour::{ContourPanel, Projection, temperature_contours};
 pub use csv::{History, HistoryWriter, read_history};
 pub use plot::{PLOT_SIZE, Series, line_plot, loglog_plot, pareto_front};
+pub use run_files::RunFiles;
 pub use vtk::{
     CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid, read_pvd, read_vtu, write_pvd, write_vtu,
 };

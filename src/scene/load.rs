@@ -6,8 +6,8 @@
 //! contains it; a validation issue carries a key path, which is mapped back to the span of
 //! the deepest key present in the file.
 
-use super::Scene;
-use super::validate::{Issue, issues};
+use super::validate::{Checker, Issue, issues};
+use super::{Scene, SystemScene};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
@@ -56,6 +56,68 @@ pub fn load_with_dir(path: &Path) -> Result<(Scene, PathBuf), SceneError> {
         }
     }
     Ok((scene, dir))
+}
+
+/// A scene file of either format.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneFile {
+    /// Format 1: one flexible body (`[body]`) in the slider-crank shorthand (`[mechanism]`),
+    /// or free.
+    Single(Scene),
+    /// Format 2 (`format = 2`): a general multibody system.
+    System(SystemScene),
+}
+
+impl SceneFile {
+    /// The scene's name.
+    pub fn name(&self) -> &str {
+        match self {
+            SceneFile::Single(s) => &s.name,
+            SceneFile::System(s) => &s.name,
+        }
+    }
+}
+
+/// Read and validate a scene file of either format (a general scene declares `format = 2`);
+/// also return the directory relative paths are resolved against.
+pub fn load_any(path: &Path) -> Result<(SceneFile, PathBuf), SceneError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: origin.clone(), source })?;
+    if declares_general_format(&text) {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        return Ok((SceneFile::System(system_from_toml_str(&text, &origin)?), dir));
+    }
+    load_with_dir(path).map(|(s, dir)| (SceneFile::Single(s), dir))
+}
+
+/// Parse and validate a scene of either format from TOML text.
+pub fn any_from_toml_str(text: &str, origin: &str) -> Result<SceneFile, SceneError> {
+    if declares_general_format(text) {
+        system_from_toml_str(text, origin).map(SceneFile::System)
+    } else {
+        from_toml_str(text, origin).map(SceneFile::Single)
+    }
+}
+
+/// True when the text's top-level `format` key is 2 or more.
+fn declares_general_format(text: &str) -> bool {
+    let Ok(table) = DeTable::parse(text) else { return false };
+    matches!(table.get_ref().get("format").map(|v| v.get_ref()), Some(DeValue::Integer(_)))
+        && toml::from_str::<toml::Table>(text)
+            .ok()
+            .and_then(|t| t.get("format").and_then(|v| v.as_integer()))
+            .is_some_and(|f| f >= 2)
+}
+
+/// Parse and validate a general (format 2) scene from TOML text.
+pub fn system_from_toml_str(text: &str, origin: &str) -> Result<SystemScene, SceneError> {
+    let scene: SystemScene = toml::from_str(text).map_err(|e| parse_error(text, origin, &e))?;
+    let mut c = Checker::default();
+    c.system(&scene);
+    if c.issues.is_empty() { Ok(scene) } else { Err(invalid_at(text, origin, &c.issues)) }
 }
 
 /// Parse and validate a scene from TOML text; `origin` names the text in errors.

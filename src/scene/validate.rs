@@ -5,7 +5,8 @@
 
 use super::effects::{EffectStatus, unmet_prerequisite};
 use super::{
-    BoxRegion, Effect, Effects, FaceSelection, FrameSpec, MechanismSpec, MeshSource, PatchLoad, Scene, Signal,
+    BoxRegion, Effect, Effects, FaceSelection, FrameSpec, MechanismSpec, MeshSource, OutputSettings, PatchLoad, Scene,
+    Signal, SolverSettings,
 };
 
 /// One problem: the key path (e.g. `body.patches[0].load.temperature.time`) and what is wrong.
@@ -23,8 +24,8 @@ pub(super) fn issues(scene: &Scene) -> Vec<Issue> {
 }
 
 #[derive(Default)]
-struct Checker {
-    issues: Vec<Issue>,
+pub(super) struct Checker {
+    pub issues: Vec<Issue>,
 }
 
 /// What a signal's values must be.
@@ -37,11 +38,11 @@ enum SignalKind {
 }
 
 impl Checker {
-    fn fail(&mut self, key: impl Into<String>, message: impl Into<String>) {
+    pub(super) fn fail(&mut self, key: impl Into<String>, message: impl Into<String>) {
         self.issues.push(Issue { key: key.into(), message: message.into() });
     }
 
-    fn finite(&mut self, key: &str, v: f64, what: &str) -> bool {
+    pub(super) fn finite(&mut self, key: &str, v: f64, what: &str) -> bool {
         if v.is_finite() {
             true
         } else {
@@ -50,45 +51,45 @@ impl Checker {
         }
     }
 
-    fn positive(&mut self, key: &str, v: f64, what: &str) {
+    pub(super) fn positive(&mut self, key: &str, v: f64, what: &str) {
         if self.finite(key, v, what) && v <= 0.0 {
             self.fail(key, format!("expected a positive number ({what}), got {v}"));
         }
     }
 
     /// 0 < v ≤ max, named by the key's last part ("expected 0 < newton_rtol <= 1e-3").
-    fn positive_at_most(&mut self, key: &str, v: f64, what: &str, max: f64) {
+    pub(super) fn positive_at_most(&mut self, key: &str, v: f64, what: &str, max: f64) {
         if self.finite(key, v, what) && !(v > 0.0 && v <= max) {
             let name = key.rsplit('.').next().unwrap_or(key);
             self.fail(key, format!("expected 0 < {name} <= {max:e} ({what}), got {v}"));
         }
     }
 
-    fn non_negative(&mut self, key: &str, v: f64, what: &str) {
+    pub(super) fn non_negative(&mut self, key: &str, v: f64, what: &str) {
         if self.finite(key, v, what) && v < 0.0 {
             self.fail(key, format!("expected a number >= 0 ({what}), got {v}"));
         }
     }
 
-    fn count(&mut self, key: &str, n: usize, what: &str) {
+    pub(super) fn count(&mut self, key: &str, n: usize, what: &str) {
         if n == 0 {
             self.fail(key, format!("expected at least 1 ({what}), got 0"));
         }
     }
 
-    fn vec3(&mut self, key: &str, v: &[f64; 3], what: &str) {
+    pub(super) fn vec3(&mut self, key: &str, v: &[f64; 3], what: &str) {
         for (i, x) in v.iter().enumerate() {
             self.finite(&format!("{key}[{i}]"), *x, what);
         }
     }
 
-    fn name(&mut self, key: &str, name: &str) {
+    pub(super) fn name(&mut self, key: &str, name: &str) {
         if name.trim().is_empty() {
             self.fail(key, "expected a non-empty name");
         }
     }
 
-    fn unique_names<'a>(&mut self, list: &str, names: impl Iterator<Item = &'a str>) {
+    pub(super) fn unique_names<'a>(&mut self, list: &str, names: impl Iterator<Item = &'a str>) {
         let mut seen: Vec<&str> = Vec::new();
         for (i, n) in names.enumerate() {
             if let Some(j) = seen.iter().position(|&s| s == n) {
@@ -101,19 +102,23 @@ impl Checker {
         }
     }
 
-    fn scene(&mut self, s: &Scene) {
-        let ident = s.name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    /// The scene's `name`: an identifier (the FMU's model identifier, the output folder).
+    pub(super) fn scene_name(&mut self, name: &str) {
+        let ident = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !ident {
             self.fail(
                 "name",
                 format!(
                     "expected a name of letters, digits and `_` starting with a letter (it is the FMU's \
-                     model identifier and the output folder name), got `{}`",
-                    s.name
+                     model identifier and the output folder name), got `{name}`"
                 ),
             );
         }
+    }
+
+    fn scene(&mut self, s: &Scene) {
+        self.scene_name(&s.name);
         self.mesh(&s.body.mesh);
         self.material(s);
         self.interfaces(s);
@@ -123,11 +128,15 @@ impl Checker {
             self.vec3("loads.gravity", g, "m/s²");
         }
         self.reduction_and_effects(s);
-        self.solver(s);
-        if s.output.every == 0 {
+        self.solver(&s.solver);
+        self.output(&s.output);
+    }
+
+    pub(super) fn output(&mut self, o: &OutputSettings) {
+        if o.every == 0 {
             self.fail("output.every", "expected at least 1 (write a history row every this many steps), got 0");
         }
-        if s.output.vtk && s.output.vtk_frames == 0 {
+        if o.vtk && o.vtk_frames == 0 {
             self.fail("output.vtk_frames", "expected at least 1 frame when output.vtk = true, got 0");
         }
     }
@@ -390,8 +399,7 @@ impl Checker {
         }
     }
 
-    fn solver(&mut self, s: &Scene) {
-        let v = &s.solver;
+    pub(super) fn solver(&mut self, v: &SolverSettings) {
         self.positive("solver.end_time", v.end_time, "end time, s");
         self.positive("solver.step", v.step, "step size h, s");
         if v.step.is_finite() && v.end_time.is_finite() && v.step > v.end_time && v.end_time > 0.0 {

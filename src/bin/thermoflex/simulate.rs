@@ -10,11 +10,14 @@ use std::time::Instant;
 use thermoflex::body::{Body, FlexibleBody};
 use thermoflex::model::ROD;
 use thermoflex::model::monolithic::{self, QUANTITIES};
+use thermoflex::model::{Flow, Model, Observer, RunReport};
+use thermoflex::output::RunFiles;
 use thermoflex::output::contour::{ContourPanel, Projection, temperature_contours};
 use thermoflex::output::csv::HistoryWriter;
 use thermoflex::output::plot::line_plot;
 use thermoflex::output::vtk::{self, CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid};
 use thermoflex::reduction::{self, ReducedBody};
+use thermoflex::scene::{SceneFile, SystemScene};
 use thermoflex::solver::GeneralizedAlpha;
 
 #[derive(clap::Args)]
@@ -36,6 +39,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    if let Some(path) = &args.scene {
+        if let (SceneFile::System(s), _) = thermoflex::scene::load_any(path).map_err(|e| e.to_string())? {
+            return run_system(&args, s);
+        }
+    }
     let (mut scene, base) = common::read_scene(args.scene.as_deref())?;
     if let Some(t) = args.end_time {
         scene.solver.end_time = t;
@@ -314,4 +322,60 @@ fn write_contours(out: &Path, name: &str, shots: &[Snapshot], rb: &ReducedBody) 
         None,
     )
     .map_err(|e| e.to_string())
+}
+
+/// A general (format 2) scene: the library's run with its files and a progress bar.
+fn run_system(args: &Args, mut scene: SystemScene) -> Result<(), String> {
+    if args.body.is_some() {
+        return Err("--body: a general scene reduces its own flexible bodies; --body is for a format 1 scene".into());
+    }
+    for (option, value) in [("--end-time", args.end_time), ("--step", args.step)] {
+        if let Some(v) = value {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{option}: expected a positive number of seconds, got {v}"));
+            }
+        }
+    }
+    if let Some(t) = args.end_time {
+        scene.solver.end_time = t;
+    }
+    if let Some(h) = args.step {
+        scene.solver.step = h;
+    }
+    let model = thermoflex::model::build_system(&scene).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
+    let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scene.name));
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create output folder {}: {e}", out.display()))?;
+    let mut files = RunFiles::new(&out, scene.output.plots);
+    let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"));
+    let report = thermoflex::model::simulate(&model, &mut (&mut files, &mut progress));
+    progress.0.finish_and_clear();
+    println!(
+        "thermoflex simulate: {} — {} steps of {} s to t = {:.4} s, wall {:.2} s, Newton {} iterations",
+        scene.name, report.steps, model.settings.step, report.simulated, report.wall_s, report.iterations
+    );
+    if let Some(last) = files.rows().last() {
+        for (name, v) in files.columns().iter().zip(last).skip(1) {
+            println!("  {name:<26} {v:>14.6e}");
+        }
+    }
+    println!("  wrote {}", out.display());
+    match report.failure {
+        None => Ok(()),
+        Some(e) => Err(format!("{e}\n(the history up to the failure is in {})", out.join("history.csv").display())),
+    }
+}
+
+/// A progress bar over the steps.
+struct Progress(indicatif::ProgressBar);
+
+impl Observer for Progress {
+    fn on_step(&mut self, _: &Model, _: &GeneralizedAlpha, step: usize) -> Result<Flow, String> {
+        if step % 64 == 0 {
+            self.0.set_position(step as u64);
+        }
+        Ok(Flow::Continue)
+    }
+    fn on_finish(&mut self, _: &Model, _: &RunReport) -> Result<(), String> {
+        Ok(())
+    }
 }

@@ -1,0 +1,227 @@
+//! Probes: named output channels evaluated from the solver state. A probe refers to the
+//! model by resolved indices (bodies, markers, drivers), never by the scene's names; the
+//! names live in the column headers.
+
+use crate::body::FlexibleBody;
+use crate::solver::GeneralizedAlpha;
+use nalgebra::{Matrix3, Vector3};
+
+/// A point a probe reads: marker `marker` of body `body`, or a ground point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Point {
+    Ground(Vector3<f64>),
+    Marker { body: usize, marker: usize },
+}
+
+/// What a probe computes (units in docs/scenes.md, "Probes").
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProbeKind {
+    /// Global position of a point, m; `component` 0, 1, 2 or all three.
+    Position { point: Point, component: Option<usize> },
+    /// Global velocity of a point, m/s.
+    Velocity { point: Point, component: Option<usize> },
+    /// Angle of `to − from` about `axis` measured from `reference` (both unit, reference ⟂
+    /// axis), rad, unwrapped so that it is continuous over turns.
+    DirectionAngle { from: Point, to: Point, axis: Vector3<f64>, reference: Vector3<f64> },
+    /// |to − from|, m.
+    Distance { from: Point, to: Point },
+    /// The prescribed angle of driver `driver` (rad), as the driver's law gives it.
+    DriverAngle { driver: usize },
+    /// Torque the rotation driver `driver` applies about its axis, N m.
+    DriverTorque { driver: usize },
+    /// Power the driver puts into the system, W.
+    DriverPower { driver: usize },
+    /// Kinetic energy of one body, or of all, J.
+    KineticEnergy { body: Option<usize> },
+    /// max |Φ| over the position constraints.
+    ConstraintResidual,
+    /// max over bodies of |‖q‖ − 1| of the Euler parameters.
+    EulerNormError,
+    /// Deflection of the flexible body's mid-span point relative to the chord between its
+    /// first two markers, body axes, m; `component` 1 (y) or 2 (z).
+    ChordDeflection { flexible: usize, component: usize },
+    /// Change of the distance between the flexible body's first two markers, m.
+    Elongation { flexible: usize },
+    /// Largest nodal temperature of a flexible body, K.
+    TemperatureMax { flexible: usize },
+    /// Volume-weighted mean temperature of a flexible body, K.
+    TemperatureMean { flexible: usize },
+}
+
+/// A named probe.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    pub name: String,
+    pub kind: ProbeKind,
+}
+
+impl Probe {
+    /// The history columns of this probe: its name, or `name.x`, `name.y`, `name.z` for a
+    /// vector probe without a component.
+    pub fn columns(&self) -> Vec<String> {
+        match self.kind {
+            ProbeKind::Position { component: None, .. } | ProbeKind::Velocity { component: None, .. } => {
+                ["x", "y", "z"].iter().map(|c| format!("{}.{c}", self.name)).collect()
+            }
+            _ => vec![self.name.clone()],
+        }
+    }
+
+    /// The unit of this probe's columns.
+    pub fn unit(&self) -> &'static str {
+        match self.kind {
+            ProbeKind::Position { .. }
+            | ProbeKind::Distance { .. }
+            | ProbeKind::ChordDeflection { .. }
+            | ProbeKind::Elongation { .. } => "m",
+            ProbeKind::Velocity { .. } => "m/s",
+            ProbeKind::DirectionAngle { .. } | ProbeKind::DriverAngle { .. } => "rad",
+            ProbeKind::DriverTorque { .. } => "N m",
+            ProbeKind::DriverPower { .. } => "W",
+            ProbeKind::KineticEnergy { .. } => "J",
+            ProbeKind::ConstraintResidual => "m or rad",
+            ProbeKind::EulerNormError => "1",
+            ProbeKind::TemperatureMax { .. } | ProbeKind::TemperatureMean { .. } => "K",
+        }
+    }
+}
+
+/// What a probe needs from the model besides the solver state.
+pub(crate) struct ProbeContext<'a> {
+    /// Per driver: its constraint row, its ground frame's rotation and its law's (φ, φ̇) at t.
+    pub drivers: &'a [DriverInfo],
+    /// The flexible bodies' copies and their body indices.
+    pub flexible: &'a [(usize, FlexibleBody)],
+    /// T_ref per flexible body, K.
+    pub reference_temperature: &'a [f64],
+}
+
+/// A driver as the probes see it.
+#[derive(Clone, Debug)]
+pub struct DriverInfo {
+    pub name: String,
+    /// Its row in the constraint vector (after every joint's rows).
+    pub row: usize,
+    /// Body and marker it turns, and the ground frame it turns about.
+    pub body: usize,
+    pub marker: usize,
+    pub ground: Matrix3<f64>,
+    /// φ(t) = φ₀ + speed t.
+    pub phi0: f64,
+    pub speed: f64,
+}
+
+/// The probes' evaluation state: the previous angles, for unwrapping.
+#[derive(Clone, Debug, Default)]
+pub struct Sampler {
+    previous: Vec<Option<f64>>,
+}
+
+impl Sampler {
+    /// A sampler for `n` probes.
+    pub fn new(n: usize) -> Self {
+        Sampler { previous: vec![None; n] }
+    }
+
+    /// Evaluate every probe at the solver's current state into `row` (cleared first).
+    pub(crate) fn sample(&mut self, probes: &[Probe], cx: &ProbeContext, s: &GeneralizedAlpha, row: &mut Vec<f64>) {
+        row.clear();
+        let mech = s.mechanism();
+        let point = |p: &Point| -> (Vector3<f64>, Vector3<f64>) {
+            match *p {
+                Point::Ground(x) => (x, Vector3::zeros()),
+                Point::Marker { body, marker } => {
+                    let m = mech.body(body).marker(marker, &s.config(body));
+                    (m.position, m.velocity)
+                }
+            }
+        };
+        let push3 = |row: &mut Vec<f64>, v: Vector3<f64>, c: Option<usize>| match c {
+            Some(i) => row.push(v[i]),
+            None => row.extend_from_slice(v.as_slice()),
+        };
+        for (k, probe) in probes.iter().enumerate() {
+            match &probe.kind {
+                ProbeKind::Position { point: p, component } => push3(row, point(p).0, *component),
+                ProbeKind::Velocity { point: p, component } => push3(row, point(p).1, *component),
+                ProbeKind::DirectionAngle { from, to, axis, reference } => {
+                    let d = point(to).0 - point(from).0;
+                    let raw = reference.cross(&d).dot(axis).atan2(reference.dot(&d));
+                    let a = match self.previous[k] {
+                        // The branch nearest to the previous sample (samples are far less than
+                        // half a turn apart).
+                        Some(prev) => raw + std::f64::consts::TAU * ((prev - raw) / std::f64::consts::TAU).round(),
+                        None => raw,
+                    };
+                    self.previous[k] = Some(a);
+                    row.push(a);
+                }
+                ProbeKind::Distance { from, to } => row.push((point(to).0 - point(from).0).norm()),
+                ProbeKind::DriverAngle { driver } => {
+                    let d = &cx.drivers[*driver];
+                    row.push(d.phi0 + d.speed * s.time());
+                }
+                ProbeKind::DriverTorque { driver } => row.push(driver_torque(&cx.drivers[*driver], s)),
+                ProbeKind::DriverPower { driver } => {
+                    let d = &cx.drivers[*driver];
+                    row.push(driver_torque(d, s) * d.speed);
+                }
+                ProbeKind::KineticEnergy { body } => {
+                    let v = s.velocities();
+                    let energy = |b: usize| {
+                        let r = mech.vel_range(b);
+                        let vb = v.rows(r.start, r.len());
+                        0.5 * vb.dot(&(mech.body(b).mass_matrix(&s.config(b)) * vb))
+                    };
+                    row.push(match body {
+                        Some(b) => energy(*b),
+                        None => (0..mech.n_bodies()).map(energy).sum(),
+                    });
+                }
+                ProbeKind::ConstraintResidual => {
+                    let (phi, _) = s.constraint_residuals();
+                    row.push(phi.amax());
+                }
+                ProbeKind::EulerNormError => {
+                    let e = (0..mech.n_bodies())
+                        .map(|b| (s.config(b).rot.quaternion().norm() - 1.0).abs())
+                        .fold(0.0, f64::max);
+                    row.push(e);
+                }
+                ProbeKind::ChordDeflection { flexible, component } => {
+                    let (b, body) = &cx.flexible[*flexible];
+                    row.push(body.midspan_deflection(&s.config(*b))[component - 1]);
+                }
+                ProbeKind::Elongation { flexible } => {
+                    let (b, body) = &cx.flexible[*flexible];
+                    row.push(body.elongation(&s.config(*b)));
+                }
+                ProbeKind::TemperatureMax { flexible } | ProbeKind::TemperatureMean { flexible } => {
+                    let (b, body) = &cx.flexible[*flexible];
+                    let (t_max, t_mean) = if body.n_t() > 0 {
+                        body.temperature_summary(s.config(*b).p_t)
+                    } else {
+                        let t_ref = cx.reference_temperature[*flexible];
+                        (t_ref, t_ref)
+                    };
+                    row.push(if matches!(probe.kind, ProbeKind::TemperatureMax { .. }) { t_max } else { t_mean });
+                }
+            }
+        }
+    }
+}
+
+/// The torque about the driver's axis that its constraint force applies to the body.
+///
+/// With M v̇ + Jᵀ λ = h the constraint force is −J_dᵀ λ_d; the driver row is
+/// J_d = (e × c)ᵀ J_ω (docs/theory.md, "Joints"), so the torque vector is −λ_d (e × c) and
+/// its component along the axis z_g is −λ_d e · (c × z_g) = −λ_d e · (x_g cos φ + y_g sin φ).
+fn driver_torque(d: &DriverInfo, s: &GeneralizedAlpha) -> f64 {
+    let lambda = s.multipliers()[d.row];
+    let m = s.mechanism().body(d.body).marker(d.marker, &s.config(d.body));
+    let e: Vector3<f64> = m.rotation.column(0).into();
+    let phi = d.phi0 + d.speed * s.time();
+    let xg: Vector3<f64> = d.ground.column(0).into();
+    let yg: Vector3<f64> = d.ground.column(1).into();
+    -lambda * e.dot(&(xg * phi.cos() + yg * phi.sin()))
+}

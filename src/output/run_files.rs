@@ -1,0 +1,118 @@
+//! The files of a monolithic run of a model, written by observers as the run goes:
+//! `history.csv` (time and every probe column), one PNG plot per probe and `summary.json`
+//! (the bodies, the run's statistics and each column's range and final value). What was
+//! computed is kept when the run fails: the history is flushed and the summary written at
+//! the end either way.
+
+use super::csv::HistoryWriter;
+use super::plot::line_plot;
+use crate::model::{Flow, Model, Observer, RunReport};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Writes the run's files into one folder.
+pub struct RunFiles {
+    dir: PathBuf,
+    plots: bool,
+    csv: Option<HistoryWriter>,
+    columns: Vec<String>,
+    units: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl RunFiles {
+    /// Files into `dir` (which must exist); PNG plots when `plots`.
+    pub fn new(dir: &Path, plots: bool) -> Self {
+        RunFiles { dir: dir.to_path_buf(), plots, csv: None, columns: Vec::new(), units: Vec::new(), rows: Vec::new() }
+    }
+
+    /// The samples seen so far.
+    pub fn rows(&self) -> &[Vec<f64>] {
+        &self.rows
+    }
+
+    /// The column names.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    fn write_plots(&self, model: &Model) -> Result<(), String> {
+        let mut j = 1;
+        for probe in &model.probes {
+            let cols = probe.columns();
+            let series: Vec<(String, Vec<(f64, f64)>)> = cols
+                .iter()
+                .enumerate()
+                .map(|(c, name)| (name.clone(), self.rows.iter().map(|r| (r[0], r[j + c])).collect()))
+                .collect();
+            let refs: Vec<(&str, &[(f64, f64)])> = series.iter().map(|(n, s)| (n.as_str(), s.as_slice())).collect();
+            let file = self.dir.join(format!("{}.png", probe.name));
+            line_plot(&file, &probe.name, "time (s)", &format!("{} ({})", probe.name, probe.unit()), &refs)
+                .map_err(|e| e.to_string())?;
+            j += cols.len();
+        }
+        Ok(())
+    }
+}
+
+impl Observer for RunFiles {
+    fn on_start(&mut self, _: &Model, columns: &[String], units: &[&str]) -> Result<(), String> {
+        let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+        self.csv = Some(HistoryWriter::create(&self.dir.join("history.csv"), &names).map_err(|e| e.to_string())?);
+        self.columns = columns.to_vec();
+        self.units = units.iter().map(|u| u.to_string()).collect();
+        Ok(())
+    }
+
+    fn on_sample(&mut self, row: &[f64]) -> Result<Flow, String> {
+        if let Some(csv) = &mut self.csv {
+            csv.write_row(row).map_err(|e| e.to_string())?;
+        }
+        self.rows.push(row.to_vec());
+        Ok(Flow::Continue)
+    }
+
+    fn on_finish(&mut self, model: &Model, report: &RunReport) -> Result<(), String> {
+        if let Some(csv) = self.csv.take() {
+            csv.finish().map_err(|e| e.to_string())?;
+        }
+        let plots = if self.plots && self.rows.len() > 1 { self.write_plots(model) } else { Ok(()) };
+        let columns: serde_json::Map<String, serde_json::Value> = self
+            .columns
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(j, name)| {
+                let (lo, hi) = self
+                    .rows
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r[j]), hi.max(r[j])));
+                let last = self.rows.last().map(|r| r[j]);
+                (name.clone(), json!({ "unit": self.units[j], "min": lo, "max": hi, "final": last }))
+            })
+            .collect();
+        let h = model.settings.step;
+        let summary = json!({
+            "scene": model.name,
+            "bodies": model.bodies.iter().map(|b| json!({ "name": b.name, "kind": b.kind.as_str() })).collect::<Vec<_>>(),
+            "completed": report.completed(),
+            "error": report.failure,
+            "steps": report.steps,
+            "step_s": h,
+            "simulated_s": report.simulated,
+            "wall_s": report.wall_s,
+            "us_per_step": 1e6 * report.wall_s / (report.steps.max(1) as f64),
+            "newton": {
+                "iterations": report.iterations,
+                "jacobian_updates": report.jacobian_updates,
+                "max_iterations_in_step": report.max_iterations_in_step,
+            },
+            "probes": columns,
+            "files": { "history": "history.csv" },
+        });
+        let path = self.dir.join("summary.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap_or_default())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        plots
+    }
+}

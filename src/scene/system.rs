@@ -1,0 +1,601 @@
+//! The general scene (`format = 2`): named bodies with markers and an initial placement,
+//! ground points and axes, joints between two markers named `body.marker`, drivers, gravity
+//! and named probes. docs/scenes.md ("General scenes") documents every key.
+//!
+//! These are plain serde types, like [`super::Scene`]; the model layer
+//! (`crate::model::System`) resolves the names and builds the mechanism.
+
+use super::{Loads, OutputSettings, SolverSettings};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The scene format version this module reads.
+pub const SYSTEM_FORMAT: u32 = 2;
+
+/// A general scene: an interconnected multibody system.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemScene {
+    /// Scene format version: 2.
+    pub format: u32,
+    /// Short name, used for output folders.
+    pub name: String,
+    /// Named ground points and axes (besides the built-in `origin`, `x`, `y`, `z`).
+    #[serde(default)]
+    pub ground: GroundSpec,
+    /// The bodies, each with a unique name.
+    #[serde(default)]
+    pub bodies: Vec<BodyItem>,
+    /// Joints between two markers.
+    #[serde(default)]
+    pub joints: Vec<JointItem>,
+    /// Prescribed motions of joints.
+    #[serde(default)]
+    pub drivers: Vec<DriverItem>,
+    /// Named output channels: one history column each (vector quantities: one per component).
+    #[serde(default)]
+    pub probes: Vec<ProbeItem>,
+    /// Gravity.
+    #[serde(default)]
+    pub loads: Loads,
+    /// Time integration settings.
+    #[serde(default)]
+    pub solver: SolverSettings,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSettings,
+}
+
+/// Named ground points (global, m) and axes (global directions, any length but zero).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSpec {
+    #[serde(default)]
+    pub points: BTreeMap<String, [f64; 3]>,
+    #[serde(default)]
+    pub axes: BTreeMap<String, [f64; 3]>,
+}
+
+/// What a body is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyKindName {
+    /// Mass, centre of mass, inertia and markers given directly.
+    Rigid,
+    /// A reduced thermomechanical body (its mesh, material, interfaces and patches).
+    Flexible,
+}
+
+/// One body of a general scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyItem {
+    pub name: String,
+    pub kind: BodyKindName,
+    /// Mass, kg (rigid bodies).
+    #[serde(default)]
+    pub mass: Option<f64>,
+    /// Centre of mass in body axes, m.
+    #[serde(default)]
+    pub center_of_mass: [f64; 3],
+    /// Inertia tensor about the centre of mass, body axes, kg m² (rows of a symmetric
+    /// positive definite 3 × 3 matrix).
+    #[serde(default)]
+    pub inertia: Option<[[f64; 3]; 3]>,
+    /// Named points of the body, body axes, m.
+    #[serde(default)]
+    pub markers: Vec<MarkerItem>,
+    /// Initial position of the body frame origin, global, m.
+    #[serde(default)]
+    pub position: [f64; 3],
+    /// Initial orientation of the body frame (body → global); identity when absent.
+    #[serde(default)]
+    pub orientation: Option<Orientation>,
+    /// Initial velocity of the body frame origin, global, m/s (made consistent with the
+    /// joints and drivers before the run).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Initial angular velocity, global, rad/s (made consistent likewise).
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+}
+
+/// A named body point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkerItem {
+    pub name: String,
+    /// Body axes, m.
+    pub position: [f64; 3],
+}
+
+/// A rotation by `angle` (rad) about `axis` (global, any length but zero).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Orientation {
+    pub axis: [f64; 3],
+    pub angle: f64,
+}
+
+/// Kinds of joints (docs/theory.md, "Joints").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKindName {
+    Spherical,
+    Universal,
+    Revolute,
+    Cylindrical,
+    Prismatic,
+    Fixed,
+}
+
+impl JointKindName {
+    /// The scene's name of the kind.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            JointKindName::Spherical => "spherical",
+            JointKindName::Universal => "universal",
+            JointKindName::Revolute => "revolute",
+            JointKindName::Cylindrical => "cylindrical",
+            JointKindName::Prismatic => "prismatic",
+            JointKindName::Fixed => "fixed",
+        }
+    }
+}
+
+/// A direction: a global vector, or the name of a ground axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum AxisRef {
+    Vector([f64; 3]),
+    Named(String),
+}
+
+/// A joint between markers `a` and `b` (`body.marker`, or `ground.point`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointItem {
+    pub name: String,
+    pub kind: JointKindName,
+    pub a: String,
+    pub b: String,
+    /// The joint axis at t = 0 (revolute: rotation axis; prismatic: sliding direction;
+    /// cylindrical: both; fixed: optional, fixes the joint frame's z axis).
+    #[serde(default)]
+    pub axis: Option<AxisRef>,
+    /// The universal joint's cross axes at t = 0: fixed to side a and to side b, perpendicular.
+    #[serde(default)]
+    pub axis_a: Option<AxisRef>,
+    #[serde(default)]
+    pub axis_b: Option<AxisRef>,
+}
+
+/// A prescribed motion of a joint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriverItem {
+    pub name: String,
+    /// The joint whose relative motion is prescribed (a revolute joint to the ground).
+    pub joint: String,
+    /// What is prescribed: `rotation` (the angle about the joint axis from its value at
+    /// t = 0).
+    pub kind: DriverKindName,
+    /// Constant rate, rad/s.
+    pub speed: f64,
+}
+
+/// What a driver prescribes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriverKindName {
+    Rotation,
+}
+
+/// A named output channel.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeItem {
+    pub name: String,
+    pub kind: ProbeKindName,
+    /// The marker (`body.marker`) of `position` and `velocity`.
+    #[serde(default)]
+    pub marker: Option<String>,
+    /// The markers of `direction_angle` (from → to) and `distance`.
+    #[serde(default)]
+    pub from: Option<String>,
+    #[serde(default)]
+    pub to: Option<String>,
+    /// The axis a `direction_angle` is measured about (global; default `z`).
+    #[serde(default)]
+    pub axis: Option<AxisRef>,
+    /// The direction a `direction_angle` is measured from (global; default the first of
+    /// x, y perpendicular enough to the axis).
+    #[serde(default)]
+    pub reference: Option<AxisRef>,
+    /// One component (`x`, `y` or `z`) of a vector probe; all three columns when absent.
+    #[serde(default)]
+    pub component: Option<Component>,
+    /// The driver of `driver_torque` and `driver_power`.
+    #[serde(default)]
+    pub driver: Option<String>,
+    /// The body of `kinetic_energy` (every body when absent).
+    #[serde(default)]
+    pub body: Option<String>,
+}
+
+/// A vector component.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Component {
+    X,
+    Y,
+    Z,
+}
+
+/// Kinds of probes (units in docs/scenes.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeKindName {
+    /// Marker position, global, m.
+    Position,
+    /// Marker velocity, global, m/s.
+    Velocity,
+    /// Angle of the direction from marker `from` to marker `to`, about `axis` from
+    /// `reference`, rad, continuous over turns.
+    DirectionAngle,
+    /// Distance between markers `from` and `to`, m.
+    Distance,
+    /// Torque a rotation driver applies about its axis, N m.
+    DriverTorque,
+    /// Power a driver puts into the system, W.
+    DriverPower,
+    /// Kinetic energy of a body or of the system, J.
+    KineticEnergy,
+    /// Largest |Φ| of the position constraints (m or rad).
+    ConstraintResidual,
+    /// Largest |‖q‖ − 1| of the bodies' Euler parameters.
+    EulerNormError,
+}
+
+/// The ground's built-in points and axes, which a scene may use without declaring them.
+pub const GROUND_POINTS: [(&str, [f64; 3]); 1] = [("origin", [0.0; 3])];
+pub const GROUND_AXES: [(&str, [f64; 3]); 3] = [("x", [1.0, 0.0, 0.0]), ("y", [0.0, 1.0, 0.0]), ("z", [0.0, 0.0, 1.0])];
+
+impl SystemScene {
+    /// A ground point by name (declared or built in).
+    pub fn ground_point(&self, name: &str) -> Option<[f64; 3]> {
+        self.ground.points.get(name).copied().or_else(|| GROUND_POINTS.iter().find(|(n, _)| *n == name).map(|p| p.1))
+    }
+
+    /// A ground axis by name (declared or built in).
+    pub fn ground_axis(&self, name: &str) -> Option<[f64; 3]> {
+        self.ground.axes.get(name).copied().or_else(|| GROUND_AXES.iter().find(|(n, _)| *n == name).map(|p| p.1))
+    }
+
+    /// A direction: the vector itself, or the named ground axis.
+    pub fn axis(&self, a: &AxisRef) -> Option<[f64; 3]> {
+        match a {
+            AxisRef::Vector(v) => Some(*v),
+            AxisRef::Named(n) => self.ground_axis(n.strip_prefix("ground.").unwrap_or(n)),
+        }
+    }
+
+    /// The body named `name`.
+    pub fn body(&self, name: &str) -> Option<&BodyItem> {
+        self.bodies.iter().find(|b| b.name == name)
+    }
+}
+
+/// Splits `body.marker` at its first dot.
+pub fn split_marker_ref(r: &str) -> Option<(&str, &str)> {
+    r.split_once('.').filter(|(b, m)| !b.is_empty() && !m.is_empty())
+}
+
+fn list(names: impl Iterator<Item = String>) -> String {
+    let v: Vec<String> = names.map(|n| format!("`{n}`")).collect();
+    if v.is_empty() { "none".into() } else { v.join(", ") }
+}
+
+impl super::validate::Checker {
+    /// Every issue of a general scene, references included.
+    pub(super) fn system(&mut self, s: &SystemScene) {
+        if s.format != SYSTEM_FORMAT {
+            self.fail("format", format!("expected {SYSTEM_FORMAT} (the general scene format), got {}", s.format));
+        }
+        self.scene_name(&s.name);
+        for (name, p) in &s.ground.points {
+            self.vec3(&format!("ground.points.{name}"), p, "m");
+        }
+        for (name, a) in &s.ground.axes {
+            self.direction(&format!("ground.axes.{name}"), a);
+        }
+        self.unique_names("bodies", s.bodies.iter().map(|b| b.name.as_str()));
+        for (i, b) in s.bodies.iter().enumerate() {
+            self.body_item(&format!("bodies[{i}]"), b);
+        }
+        self.unique_names("joints", s.joints.iter().map(|j| j.name.as_str()));
+        for (i, j) in s.joints.iter().enumerate() {
+            self.joint_item(s, &format!("joints[{i}]"), j);
+        }
+        self.unique_names("drivers", s.drivers.iter().map(|d| d.name.as_str()));
+        for (i, d) in s.drivers.iter().enumerate() {
+            self.driver_item(s, &format!("drivers[{i}]"), d);
+        }
+        self.unique_names("probes", s.probes.iter().map(|p| p.name.as_str()));
+        for (i, p) in s.probes.iter().enumerate() {
+            self.probe_item(s, &format!("probes[{i}]"), p);
+        }
+        if let Some(g) = &s.loads.gravity {
+            self.vec3("loads.gravity", g, "m/s²");
+        }
+        self.solver(&s.solver);
+        self.output(&s.output);
+    }
+
+    fn direction(&mut self, key: &str, a: &[f64; 3]) {
+        self.vec3(key, a, "a direction");
+        if a.iter().all(|x| *x == 0.0) {
+            self.fail(key, "expected a non-zero direction, got [0, 0, 0]");
+        }
+    }
+
+    /// A name that can be referred to as `name.marker`.
+    fn item_name(&mut self, key: &str, name: &str) {
+        self.name(key, name);
+        if name.contains('.') || name.contains(char::is_whitespace) {
+            self.fail(key, format!("expected a name without `.` or spaces, got `{name}`"));
+        }
+        if name == "ground" {
+            self.fail(key, "`ground` is the name of the ground; choose another");
+        }
+    }
+
+    fn body_item(&mut self, key: &str, b: &BodyItem) {
+        self.item_name(&format!("{key}.name"), &b.name);
+        if b.kind == BodyKindName::Flexible {
+            self.fail(
+                format!("{key}.kind"),
+                "flexible bodies are not yet supported in a general (format = 2) scene: write the flexible \
+                 body as `[body]` with a `[mechanism]` (format 1), or make this body rigid",
+            );
+            return;
+        }
+        match b.mass {
+            None => self.fail(format!("{key}.mass"), "a rigid body needs its mass, kg"),
+            Some(m) => self.positive(&format!("{key}.mass"), m, "mass, kg"),
+        }
+        self.vec3(&format!("{key}.center_of_mass"), &b.center_of_mass, "m");
+        match &b.inertia {
+            None => {
+                self.fail(format!("{key}.inertia"), "a rigid body needs its inertia tensor about the centre of mass")
+            }
+            Some(j) => self.inertia(&format!("{key}.inertia"), j),
+        }
+        self.unique_names(&format!("{key}.markers"), b.markers.iter().map(|m| m.name.as_str()));
+        for (k, m) in b.markers.iter().enumerate() {
+            self.item_name(&format!("{key}.markers[{k}].name"), &m.name);
+            self.vec3(&format!("{key}.markers[{k}].position"), &m.position, "m");
+        }
+        self.vec3(&format!("{key}.position"), &b.position, "m");
+        if let Some(o) = &b.orientation {
+            self.direction(&format!("{key}.orientation.axis"), &o.axis);
+            self.finite(&format!("{key}.orientation.angle"), o.angle, "rad");
+        }
+        self.vec3(&format!("{key}.velocity"), &b.velocity, "m/s");
+        self.vec3(&format!("{key}.angular_velocity"), &b.angular_velocity, "rad/s");
+    }
+
+    fn inertia(&mut self, key: &str, j: &[[f64; 3]; 3]) {
+        for (r, row) in j.iter().enumerate() {
+            self.vec3(&format!("{key}[{r}]"), row, "kg m²");
+        }
+        let m = nalgebra::Matrix3::from_fn(|r, c| j[r][c]);
+        let scale = m.abs().max();
+        if !(scale.is_finite()) {
+            return;
+        }
+        if (m - m.transpose()).abs().max() > 1e-12 * scale {
+            self.fail(key, "expected a symmetric inertia tensor");
+        } else if m.symmetric_eigenvalues().min() <= 0.0 {
+            self.fail(
+                key,
+                format!("expected a positive definite inertia tensor, its eigenvalues are {:?}", {
+                    let e = m.symmetric_eigenvalues();
+                    [e[0], e[1], e[2]]
+                }),
+            );
+        }
+    }
+
+    /// `r` names a marker: `body.marker` or `ground.point`.
+    fn marker_ref(&mut self, s: &SystemScene, key: &str, r: &str) -> bool {
+        let bodies = || list(std::iter::once("ground".to_string()).chain(s.bodies.iter().map(|b| b.name.clone())));
+        let Some((body, marker)) = split_marker_ref(r) else {
+            self.fail(key, format!("expected `body.marker` (bodies: {}), got `{r}`", bodies()));
+            return false;
+        };
+        if body == "ground" {
+            if s.ground_point(marker).is_some() {
+                return true;
+            }
+            let names = GROUND_POINTS.iter().map(|p| p.0.to_string()).chain(s.ground.points.keys().cloned());
+            self.fail(key, format!("the ground has no point `{marker}` (its points: {})", list(names)));
+            return false;
+        }
+        match s.body(body) {
+            None => {
+                self.fail(key, format!("no body `{body}` (bodies: {})", bodies()));
+                false
+            }
+            Some(b) if !b.markers.iter().any(|m| m.name == marker) => {
+                let names = b.markers.iter().map(|m| m.name.clone());
+                self.fail(key, format!("body `{body}` has no marker `{marker}` (its markers: {})", list(names)));
+                false
+            }
+            Some(_) => true,
+        }
+    }
+
+    fn axis_ref(&mut self, s: &SystemScene, key: &str, a: &AxisRef) {
+        match a {
+            AxisRef::Vector(v) => self.direction(key, v),
+            AxisRef::Named(n) if s.axis(a).is_none() => {
+                let names = GROUND_AXES.iter().map(|p| p.0.to_string()).chain(s.ground.axes.keys().cloned());
+                self.fail(key, format!("no ground axis `{n}` (axes: {})", list(names)));
+            }
+            AxisRef::Named(_) => {}
+        }
+    }
+
+    fn joint_item(&mut self, s: &SystemScene, key: &str, j: &JointItem) {
+        self.item_name(&format!("{key}.name"), &j.name);
+        let a = self.marker_ref(s, &format!("{key}.a"), &j.a);
+        let b = self.marker_ref(s, &format!("{key}.b"), &j.b);
+        if a && b {
+            let (ba, _) = split_marker_ref(&j.a).unwrap_or_default();
+            let (bb, _) = split_marker_ref(&j.b).unwrap_or_default();
+            if ba == bb {
+                self.fail(format!("{key}.b"), format!("a joint connects two bodies, but both sides are on `{ba}`"));
+            }
+        }
+        let kind = j.kind.as_str();
+        let needs_axis =
+            matches!(j.kind, JointKindName::Revolute | JointKindName::Prismatic | JointKindName::Cylindrical);
+        let cross = j.kind == JointKindName::Universal;
+        match (&j.axis, needs_axis) {
+            (None, true) => {
+                self.fail(format!("{key}.axis"), format!("a {kind} joint needs its axis (global, at t = 0)"))
+            }
+            (Some(_), false) if j.kind != JointKindName::Fixed => {
+                self.fail(format!("{key}.axis"), format!("a {kind} joint has no single axis: remove `axis`"))
+            }
+            (Some(ax), _) => self.axis_ref(s, &format!("{key}.axis"), ax),
+            (None, false) => {}
+        }
+        for (name, ax) in [("axis_a", &j.axis_a), ("axis_b", &j.axis_b)] {
+            match (ax, cross) {
+                (None, true) => self.fail(
+                    format!("{key}.{name}"),
+                    "a universal joint needs its two cross axes `axis_a` and `axis_b` (global, at t = 0)",
+                ),
+                (Some(_), false) => {
+                    self.fail(format!("{key}.{name}"), format!("only a universal joint takes `{name}`"))
+                }
+                (Some(ax), true) => self.axis_ref(s, &format!("{key}.{name}"), ax),
+                (None, false) => {}
+            }
+        }
+        if let (true, Some(aa), Some(ab)) =
+            (cross, j.axis_a.as_ref().and_then(|a| s.axis(a)), j.axis_b.as_ref().and_then(|a| s.axis(a)))
+        {
+            let (u, v) = (nalgebra::Vector3::from(aa), nalgebra::Vector3::from(ab));
+            if u.norm() > 0.0 && v.norm() > 0.0 && u.dot(&v).abs() > 1e-9 * u.norm() * v.norm() {
+                self.fail(format!("{key}.axis_b"), "expected axis_b perpendicular to axis_a at t = 0");
+            }
+        }
+    }
+
+    fn driver_item(&mut self, s: &SystemScene, key: &str, d: &DriverItem) {
+        self.item_name(&format!("{key}.name"), &d.name);
+        self.finite(&format!("{key}.speed"), d.speed, "rad/s");
+        match s.joints.iter().find(|j| j.name == d.joint) {
+            None => {
+                let names = s.joints.iter().map(|j| j.name.clone());
+                self.fail(format!("{key}.joint"), format!("no joint `{}` (joints: {})", d.joint, list(names)));
+            }
+            Some(j) if j.kind != JointKindName::Revolute => self.fail(
+                format!("{key}.joint"),
+                format!("a rotation driver needs a revolute joint, but `{}` is {}", j.name, j.kind.as_str()),
+            ),
+            Some(j) if !j.a.starts_with("ground.") && !j.b.starts_with("ground.") => self.fail(
+                format!("{key}.joint"),
+                format!("a rotation driver needs a joint to the ground, but `{}` joins two bodies", j.name),
+            ),
+            Some(_) => {}
+        }
+    }
+
+    fn probe_item(&mut self, s: &SystemScene, key: &str, p: &ProbeItem) {
+        self.item_name(&format!("{key}.name"), &p.name);
+        if p.name == "time" {
+            self.fail(format!("{key}.name"), "`time` is the history's first column; choose another name");
+        }
+        use ProbeKindName as K;
+        let need = |c: &mut Self, field: &str, v: &Option<String>| -> Option<String> {
+            if v.is_none() {
+                c.fail(format!("{key}.{field}"), format!("a `{}` probe needs `{field}`", kind_name(p.kind)));
+            }
+            v.clone()
+        };
+        let used: &[&str] = match p.kind {
+            K::Position | K::Velocity => {
+                if let Some(m) = need(self, "marker", &p.marker) {
+                    self.marker_ref(s, &format!("{key}.marker"), &m);
+                }
+                &["marker", "component"]
+            }
+            K::DirectionAngle | K::Distance => {
+                for (field, v) in [("from", &p.from), ("to", &p.to)] {
+                    if let Some(m) = need(self, field, v) {
+                        self.marker_ref(s, &format!("{key}.{field}"), &m);
+                    }
+                }
+                for (field, v) in [("axis", &p.axis), ("reference", &p.reference)] {
+                    if let Some(a) = v {
+                        self.axis_ref(s, &format!("{key}.{field}"), a);
+                    }
+                }
+                if p.kind == K::DirectionAngle { &["from", "to", "axis", "reference"] } else { &["from", "to"] }
+            }
+            K::DriverTorque | K::DriverPower => {
+                if let Some(d) = need(self, "driver", &p.driver) {
+                    if !s.drivers.iter().any(|x| x.name == d) {
+                        let names = s.drivers.iter().map(|x| x.name.clone());
+                        self.fail(format!("{key}.driver"), format!("no driver `{d}` (drivers: {})", list(names)));
+                    }
+                }
+                &["driver"]
+            }
+            K::KineticEnergy => {
+                if let Some(b) = &p.body {
+                    if s.body(b).is_none() {
+                        let names = s.bodies.iter().map(|x| x.name.clone());
+                        self.fail(format!("{key}.body"), format!("no body `{b}` (bodies: {})", list(names)));
+                    }
+                }
+                &["body"]
+            }
+            K::ConstraintResidual | K::EulerNormError => &[],
+        };
+        let given = [
+            ("marker", p.marker.is_some()),
+            ("from", p.from.is_some()),
+            ("to", p.to.is_some()),
+            ("axis", p.axis.is_some()),
+            ("reference", p.reference.is_some()),
+            ("component", p.component.is_some()),
+            ("driver", p.driver.is_some()),
+            ("body", p.body.is_some()),
+        ];
+        for (field, present) in given {
+            if present && !used.contains(&field) {
+                self.fail(format!("{key}.{field}"), format!("a `{}` probe does not use `{field}`", kind_name(p.kind)));
+            }
+        }
+    }
+}
+
+/// The scene's name of a probe kind.
+pub fn kind_name(k: ProbeKindName) -> &'static str {
+    match k {
+        ProbeKindName::Position => "position",
+        ProbeKindName::Velocity => "velocity",
+        ProbeKindName::DirectionAngle => "direction_angle",
+        ProbeKindName::Distance => "distance",
+        ProbeKindName::DriverTorque => "driver_torque",
+        ProbeKindName::DriverPower => "driver_power",
+        ProbeKindName::KineticEnergy => "kinetic_energy",
+        ProbeKindName::ConstraintResidual => "constraint_residual",
+        ProbeKindName::EulerNormError => "euler_norm_error",
+    }
+}

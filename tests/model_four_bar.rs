@@ -1,0 +1,152 @@
+//! The rigid four-bar (scenes/four_bar_rigid.toml) as a general scene: the rocker angle
+//! against Freudenstein's closed form, the driver's power against the change of kinetic
+//! energy, bounded constraint residual, and errors for bad references.
+
+use std::path::Path;
+use thermoflex::model::{Model, Recorder, build_system, simulate};
+use thermoflex::scene::{SceneFile, SystemScene, any_from_toml_str, load_any};
+
+const SCENE: &str = "scenes/four_bar_rigid.toml";
+/// Crank a, coupler b, rocker c, ground d, m.
+const A: f64 = 0.10;
+const B: f64 = 0.35;
+const C: f64 = 0.30;
+const D: f64 = 0.40;
+
+fn scene() -> SystemScene {
+    match load_any(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE)).expect("the four-bar scene loads").0 {
+        SceneFile::System(s) => s,
+        SceneFile::Single(_) => panic!("{SCENE} is a general (format 2) scene"),
+    }
+}
+
+fn run(model: &Model) -> Recorder {
+    let mut rec = Recorder::default();
+    let report = simulate(model, &mut rec);
+    assert!(report.completed(), "the run failed: {:?}", report.failure);
+    rec
+}
+
+/// The rocker angle θ4 of the open assembly for crank angle θ2, from Freudenstein's
+/// equation K1 cos θ4 − K2 cos θ2 + K3 = cos(θ2 − θ4), written as
+/// P cos θ4 + Q sin θ4 = R and solved by the half-angle substitution.
+fn freudenstein(theta2: f64) -> f64 {
+    let (k1, k2, k3) = (D / A, D / C, (A * A - B * B + C * C + D * D) / (2.0 * A * C));
+    let p = k1 - theta2.cos();
+    let q = -theta2.sin();
+    let r = k2 * theta2.cos() - k3;
+    // (R + P) u² − 2 Q u + (R − P) = 0 with u = tan(θ4 / 2); the open branch takes the root
+    // with θ4 in (0, π) at θ2 = 0.
+    let disc = (q * q + p * p - r * r).sqrt();
+    let u = (q + disc) / (r + p);
+    2.0 * u.atan()
+}
+
+#[test]
+fn rocker_angle_follows_freudenstein() {
+    let s = scene();
+    let model = build_system(&s).expect("the four-bar assembles");
+    let rec = run(&model);
+    let (t, crank, rocker) = (rec.column("time"), rec.column("crank_angle"), rec.column("rocker_angle"));
+    assert_eq!(t.len(), 1001, "every step is sampled over 1 s");
+    // The closed form at t = 0 is the scene's placement (108.63°).
+    assert!((freudenstein(0.0) - 1.8959394827657874).abs() < 1e-12, "{}", freudenstein(0.0));
+    let mut worst: f64 = 0.0;
+    for k in 0..t.len() {
+        // The crank angle is the driver's: 10 t, continuous over turns.
+        assert!((crank[k] - 10.0 * t[k]).abs() < 1e-9, "crank angle {} at t = {}", crank[k], t[k]);
+        let expected = freudenstein(crank[k]);
+        // The rocker angle is unwrapped; the closed form is in (0, π).
+        let diff =
+            (rocker[k] - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        worst = worst.max(diff.abs());
+    }
+    // Index-3 generalized-α holds the position constraints to the Newton tolerance, so
+    // the configuration is exact up to it: 1e-6 rad is the bound.
+    assert!(worst < 1e-6, "rocker angle off Freudenstein's by {worst:e} rad");
+    println!("four-bar: rocker angle within {worst:.2e} rad of Freudenstein's closed form over 1 s");
+}
+
+#[test]
+fn driver_power_equals_rate_of_kinetic_energy() {
+    // Torque × speed integrated over the run equals the change of kinetic energy (no
+    // gravity, no damping). The integrator's own error in this balance is O(h²): the
+    // defect must fall about 4× when h halves, and be small against the energy swing.
+    let defect = |h: f64| {
+        let mut s = scene();
+        s.solver.step = h;
+        s.solver.end_time = 0.7;
+        let rec = run(&build_system(&s).unwrap());
+        let (t, p, e) = (rec.column("time"), rec.column("motor_power"), rec.column("kinetic_energy"));
+        let (mut work, mut worst) = (0.0, 0.0_f64);
+        for k in 1..t.len() {
+            work += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
+            worst = worst.max((work - (e[k] - e[0])).abs());
+        }
+        let swing =
+            e.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - e.iter().cloned().fold(f64::INFINITY, f64::min);
+        (worst, swing)
+    };
+    let (d1, swing) = defect(1e-3);
+    let (d2, _) = defect(5e-4);
+    println!("four-bar energy balance: defect {d1:.3e} J (h = 1e-3), {d2:.3e} J (h = 5e-4), KE swing {swing:.3e} J");
+    assert!(swing > 1e-3, "the kinetic energy varies over a turn ({swing} J)");
+    assert!(d1 < 1e-3 * swing, "driver work and kinetic energy differ by {d1} J of a {swing} J swing");
+    // Measured 3.2× (trapezoidal power and the integrator, both second order).
+    assert!(d2 < 0.4 * d1, "the defect falls by more than 2.5× when h halves: {d1} -> {d2}");
+}
+
+#[test]
+fn constraints_and_euler_parameters_stay_bounded() {
+    let rec = run(&build_system(&scene()).unwrap());
+    let phi = rec.column("constraint_residual").into_iter().fold(0.0, f64::max);
+    let q = rec.column("euler_norm_error").into_iter().fold(0.0, f64::max);
+    assert!(phi < 1e-10, "max |Φ| = {phi}");
+    assert!(q < 1e-12, "max |‖q‖ − 1| = {q}");
+    // Vector probes give one column per component.
+    let z = rec.column("coupler_rocker_pin.z").iter().fold(0.0_f64, |m, z| m.max(z.abs()));
+    assert!(z < 1e-9, "the linkage stays in its plane: |z| up to {z}");
+}
+
+fn error_of(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE)).unwrap();
+    assert!(text.contains(from), "the scene contains `{from}`");
+    match any_from_toml_str(&text.replacen(from, to, 1), "four_bar.toml") {
+        Ok(_) => panic!("`{to}` was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_references_name_the_key_and_the_valid_names() {
+    let cases: [(&str, &str, &[&str]); 8] = [
+        ("b = \"crank.o\"", "b = \"crank.x\"", &["four_bar.toml", "joints[0].b", "no marker `x`", "`o`, `a`"]),
+        (
+            "b = \"crank.o\"",
+            "b = \"crnk.o\"",
+            &["joints[0].b", "no body `crnk`", "`ground`, `crank`, `coupler`, `rocker`"],
+        ),
+        ("a = \"ground.o2\"", "a = \"ground.o3\"", &["joints[0].a", "no point `o3`", "`origin`, `o2`, `o4`"]),
+        (
+            "joint = \"crank_pivot\"",
+            "joint = \"crank_pivo\"",
+            &["drivers[0].joint", "no joint `crank_pivo`", "`crank_pivot`"],
+        ),
+        ("joint = \"crank_pivot\"", "joint = \"crank_coupler\"", &["drivers[0].joint", "needs a revolute joint"]),
+        ("driver = \"motor\"", "driver = \"motr\"", &["probes[3].driver", "no driver `motr`", "`motor`"]),
+        ("axis_b = \"z\"", "axis_b = \"w\"", &["joints[2].axis_b", "no ground axis `w`", "`x`, `y`, `z`"]),
+        ("name = \"rocker\"", "name = \"crank\"", &["bodies[2].name", "unique", "bodies[0].name"]),
+    ];
+    for (from, to, expected) in cases {
+        let e = error_of(from, to);
+        for x in expected {
+            assert!(e.contains(x), "error for `{to}` should mention `{x}`:\n{e}");
+        }
+        assert!(e.contains("line "), "error for `{to}` has a position: {e}");
+    }
+    // A joint kind that needs an axis, and a flexible body (not yet in a general scene).
+    let e = error_of("kind = \"spherical\"", "kind = \"revolute\"");
+    assert!(e.contains("joints[1].axis") && e.contains("needs its axis"), "{e}");
+    let e = error_of("kind = \"rigid\"", "kind = \"flexible\"");
+    assert!(e.contains("bodies[0].kind") && e.contains("not yet supported"), "{e}");
+}
