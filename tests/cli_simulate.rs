@@ -140,7 +140,7 @@ fn general_scene_writes_probe_history_plots_and_summary() {
     assert_eq!(summary["completed"], true);
     assert_eq!(summary["probes"]["rocker_angle"]["unit"], "rad");
     // A bad override names the option.
-    let bad = simulate(&[scene.to_str().unwrap(), "--step", "-1"], &temp("four-bar-bad"));
+    let bad = simulate(&[scene.to_str().unwrap(), "--step=-1"], &temp("four-bar-bad"));
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--step"), "{}", String::from_utf8_lossy(&bad.stderr));
 }

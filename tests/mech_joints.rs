@@ -74,6 +74,7 @@ fn kinds(rng: &mut Rng) -> Vec<JointKind> {
         JointKind::Revolute,
         JointKind::Cylindrical,
         JointKind::Prismatic,
+        JointKind::Fixed,
     ]
 }
 

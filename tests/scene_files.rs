@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 use thermoflex::scene::{
-    Effect, EffectOrigin, Effects, MeshSource, PatchLoad, Scene, Signal, default_scene, from_toml_str, load,
-    to_toml_string,
+    Effect, EffectOrigin, Effects, MeshSource, PatchLoad, Scene, SceneFile, Signal, default_scene, from_toml_str, load,
+    load_any, system_from_toml_str, to_toml_string,
 };
 
 fn scene_files() -> Vec<PathBuf> {
@@ -38,7 +38,19 @@ fn every_scene_file_parses_validates_and_round_trips() {
         assert!(names.iter().any(|n| n == expected), "scenes/{expected}.toml is missing");
     }
     for path in &files {
-        let s = load(path).unwrap_or_else(|e| panic!("{e}"));
+        let s = match load_any(path).unwrap_or_else(|e| panic!("{e}")).0 {
+            SceneFile::Single(s) => s,
+            SceneFile::System(s) => {
+                assert_eq!(Some(s.name.as_str()), path.file_stem().and_then(|x| x.to_str()), "{}", path.display());
+                let text = toml::to_string(&s).expect("serialise");
+                let back = system_from_toml_str(&text, "round trip").unwrap_or_else(|e| panic!("{e}\n{text}"));
+                assert_eq!(back, s, "round trip of {}", path.display());
+                // A command that reads format 1 only says what the file is.
+                let e = load(path).unwrap_err().to_string();
+                assert!(e.contains("format = 2"), "{e}");
+                continue;
+            }
+        };
         // The scene's name is its file's stem, so output folders are predictable.
         assert_eq!(Some(s.name.as_str()), path.file_stem().and_then(|x| x.to_str()), "{}", path.display());
         let text = to_toml_string(&s).expect("serialise");

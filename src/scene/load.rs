@@ -122,6 +122,14 @@ pub fn system_from_toml_str(text: &str, origin: &str) -> Result<SystemScene, Sce
 
 /// Parse and validate a scene from TOML text; `origin` names the text in errors.
 pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+    if declares_general_format(text) {
+        return Err(SceneError::Parse {
+            path: origin.into(),
+            message: "key `format`: this is a general scene (format = 2), which `thermoflex simulate` runs; this \
+                      command reads format 1 scenes (one `[body]`) only for now"
+                .into(),
+        });
+    }
     let scene: Scene = toml::from_str(text).map_err(|e| parse_error(text, origin, &e))?;
     let found = issues(&scene);
     if found.is_empty() { Ok(scene) } else { Err(invalid_at(text, origin, &found)) }
