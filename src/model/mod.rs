@@ -66,14 +66,20 @@ pub struct RunSettings {
 impl RunSettings {
     /// The solver options these settings call for.
     pub fn solver_options(&self) -> SolverOptions {
-        let d = SolverOptions::default();
-        SolverOptions { rtol: self.newton_rtol.unwrap_or(d.rtol), atol: self.newton_atol.unwrap_or(d.atol), ..d }
+        solver_options(self.newton_rtol, self.newton_atol)
     }
 
     /// Number of steps to the end time (at least one).
     pub fn n_steps(&self) -> usize {
         (self.end_time / self.step).round().max(1.0) as usize
     }
+}
+
+/// The solver's options with the Newton tolerances a scene sets (the solver's defaults where
+/// it sets none).
+pub fn solver_options(newton_rtol: Option<f64>, newton_atol: Option<f64>) -> SolverOptions {
+    let d = SolverOptions::default();
+    SolverOptions { rtol: newton_rtol.unwrap_or(d.rtol), atol: newton_atol.unwrap_or(d.atol), ..d }
 }
 
 /// A runnable system: the mechanism, the names of its parts, its probes and run settings.
@@ -129,10 +135,8 @@ impl Model {
             flexible: &self.flexible,
             reference_temperature: &self.reference_temperature,
         };
-        let mut values = Vec::new();
-        sampler.sample(&self.probes, &cx, solver, &mut values);
         row.clear();
         row.push(solver.time());
-        row.extend_from_slice(&values);
+        sampler.sample(&self.probes, &cx, solver, row);
     }
 }

@@ -8,7 +8,7 @@ use crate::body::{FlexibleBody, ThermalInputs, ThermalModel};
 use crate::mechanism::{FirstOrder, Mechanism, MechanismError};
 use crate::reduction::{PatchKind, ReducedBody};
 use crate::scene::{MechanismSpec, PatchLoad, Scene, Signal};
-use crate::solver::{GeneralizedAlpha, SolverError, SolverOptions};
+use crate::solver::{GeneralizedAlpha, SolverError};
 use nalgebra::{DMatrix, Vector3};
 
 /// Why a monolithic run could not be set up or completed.
@@ -177,14 +177,7 @@ pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {
 
 /// Create the scene's integrator (generalized-α with the scene's step and ρ∞).
 pub fn solver<'m>(scene: &Scene, model: &'m SceneModel) -> Result<GeneralizedAlpha<'m>, RunError> {
-    let opts = {
-        let d = SolverOptions::default();
-        SolverOptions {
-            rtol: scene.solver.newton_rtol.unwrap_or(d.rtol),
-            atol: scene.solver.newton_atol.unwrap_or(d.atol),
-            ..d
-        }
-    };
+    let opts = super::solver_options(scene.solver.newton_rtol, scene.solver.newton_atol);
     Ok(GeneralizedAlpha::new(&model.mechanism, scene.solver.step, scene.solver.rho_inf, opts)?)
 }
 

@@ -123,9 +123,8 @@ impl Sampler {
         Sampler { previous: vec![None; n] }
     }
 
-    /// Evaluate every probe at the solver's current state into `row` (cleared first).
+    /// Evaluate every probe at the solver's current state, appending to `row`.
     pub(crate) fn sample(&mut self, probes: &[Probe], cx: &ProbeContext, s: &GeneralizedAlpha, row: &mut Vec<f64>) {
-        row.clear();
         let mech = s.mechanism();
         let point = |p: &Point| -> (Vector3<f64>, Vector3<f64>) {
             match *p {

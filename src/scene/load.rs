@@ -39,10 +39,7 @@ pub fn load_with_dir(path: &Path) -> Result<(Scene, PathBuf), SceneError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: origin.clone(), source })?;
     let scene = from_toml_str(&text, &origin)?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = scene_dir(path);
     if let Some(mesh) = scene.body.mesh.gmsh_path(&dir) {
         if !mesh.is_file() {
             return Err(invalid_at(
@@ -56,6 +53,14 @@ pub fn load_with_dir(path: &Path) -> Result<(Scene, PathBuf), SceneError> {
         }
     }
     Ok((scene, dir))
+}
+
+/// The directory a scene file's relative paths are resolved against.
+fn scene_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
 }
 
 /// A scene file of either format.
@@ -84,11 +89,7 @@ pub fn load_any(path: &Path) -> Result<(SceneFile, PathBuf), SceneError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: origin.clone(), source })?;
     if declares_general_format(&text) {
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        return Ok((SceneFile::System(system_from_toml_str(&text, &origin)?), dir));
+        return Ok((SceneFile::System(system_from_toml_str(&text, &origin)?), scene_dir(path)));
     }
     load_with_dir(path).map(|(s, dir)| (SceneFile::Single(s), dir))
 }
@@ -104,12 +105,7 @@ pub fn any_from_toml_str(text: &str, origin: &str) -> Result<SceneFile, SceneErr
 
 /// True when the text's top-level `format` key is 2 or more.
 fn declares_general_format(text: &str) -> bool {
-    let Ok(table) = DeTable::parse(text) else { return false };
-    matches!(table.get_ref().get("format").map(|v| v.get_ref()), Some(DeValue::Integer(_)))
-        && toml::from_str::<toml::Table>(text)
-            .ok()
-            .and_then(|t| t.get("format").and_then(|v| v.as_integer()))
-            .is_some_and(|f| f >= 2)
+    toml::from_str::<toml::Table>(text).ok().and_then(|t| t.get("format")?.as_integer()).is_some_and(|f| f >= 2)
 }
 
 /// Parse and validate a general (format 2) scene from TOML text.

@@ -10,7 +10,7 @@ use std::time::Instant;
 use thermoflex::body::{Body, FlexibleBody};
 use thermoflex::model::ROD;
 use thermoflex::model::monolithic::{self, QUANTITIES};
-use thermoflex::model::{Flow, Model, Observer, RunReport};
+use thermoflex::model::{Flow, Model, Observer};
 use thermoflex::output::RunFiles;
 use thermoflex::output::contour::{ContourPanel, Projection, temperature_contours};
 use thermoflex::output::csv::HistoryWriter;
@@ -374,8 +374,5 @@ impl Observer for Progress {
             self.0.set_position(step as u64);
         }
         Ok(Flow::Continue)
-    }
-    fn on_finish(&mut self, _: &Model, _: &RunReport) -> Result<(), String> {
-        Ok(())
     }
 }
