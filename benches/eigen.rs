@@ -53,6 +53,7 @@ fn rod_sized_body() -> thermoflex::reduction::ReducedBody {
     let fill = |r: usize, c: usize| DMatrix::from_fn(r, c, |i, j| ((i * 7 + j * 3) as f64).sin());
     ReducedBody {
         name: "bench".into(),
+        source: None,
         effects: thermoflex::scene::Effects {
             elasticity: true,
             heat_conduction: true,
@@ -81,6 +82,7 @@ fn rod_sized_body() -> thermoflex::reduction::ReducedBody {
         k_ff: fill(n_f, n_f),
         d_ff: fill(n_f, n_f),
         k_ft: fill(n_f, n_t),
+        k_tt_strain: DMatrix::zeros(n_t, n_t),
         c_tt: fill(n_t, n_t),
         k_tt: fill(n_t, n_t),
         interfaces: vec![],

@@ -252,7 +252,7 @@ fn full_static_deformation(s: &Setup, theta: &DVector<f64>, rod_rot: &Matrix3<f6
 #[test]
 fn reduced_steady_temperature_matches_full_fe() {
     let s = setup();
-    let thermal = ScheduledThermal::new(&s.scene, &s.rb).unwrap();
+    let thermal = ScheduledThermal::new(&s.scene.body.patches, &s.rb).unwrap();
     let inputs = thermal.inputs(0.0);
     let z = thermal.model().steady_state(&inputs).unwrap();
     let p_t = thermal.model().p_t(z.as_slice(), &inputs).unwrap();
@@ -283,7 +283,7 @@ fn rod_heated_at_rest_settles_to_full_fe_static_deformation() {
     let spec = s.scene.mechanism.clone().unwrap();
     let rod = FlexibleBody::try_new(rb).unwrap();
     let mut mech = slider_crank(&spec, Box::new(rod.clone()), Vector3::zeros()).unwrap();
-    let thermal = ScheduledThermal::new(&s.scene, rb).unwrap();
+    let thermal = ScheduledThermal::new(&s.scene.body.patches, rb).unwrap();
     let z_ss = thermal.model().steady_state(&thermal.inputs(0.0)).unwrap();
     mech.attach_first_order(ROD, Box::new(thermal), z_ss.as_slice().to_vec()).unwrap();
     mech.make_consistent(1e-12).unwrap();

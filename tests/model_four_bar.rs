@@ -45,7 +45,7 @@ fn freudenstein(theta2: f64) -> f64 {
 #[test]
 fn rocker_angle_follows_freudenstein() {
     let s = scene();
-    let model = build_system(&s).expect("the four-bar assembles");
+    let model = build_system(&s, &[]).expect("the four-bar assembles");
     let rec = run(&model);
     let (t, crank, rocker) = (rec.column("time"), rec.column("crank_angle"), rec.column("rocker_angle"));
     assert_eq!(t.len(), 1001, "every step is sampled over 1 s");
@@ -76,7 +76,7 @@ fn driver_power_equals_rate_of_kinetic_energy() {
         let mut s = scene();
         s.solver.step = h;
         s.solver.end_time = 0.7;
-        let rec = run(&build_system(&s).unwrap());
+        let rec = run(&build_system(&s, &[]).unwrap());
         let (t, p, e) = (rec.column("time"), rec.column("motor_power"), rec.column("kinetic_energy"));
         let (mut work, mut worst) = (0.0, 0.0_f64);
         for k in 1..t.len() {
@@ -98,7 +98,7 @@ fn driver_power_equals_rate_of_kinetic_energy() {
 
 #[test]
 fn constraints_and_euler_parameters_stay_bounded() {
-    let rec = run(&build_system(&scene()).unwrap());
+    let rec = run(&build_system(&scene(), &[]).unwrap());
     let phi = rec.column("constraint_residual").into_iter().fold(0.0, f64::max);
     let q = rec.column("euler_norm_error").into_iter().fold(0.0, f64::max);
     assert!(phi < 1e-10, "max |Φ| = {phi}");
@@ -144,9 +144,11 @@ fn bad_references_name_the_key_and_the_valid_names() {
         }
         assert!(e.contains("line "), "error for `{to}` has a position: {e}");
     }
-    // A joint kind that needs an axis, and a flexible body (not yet in a general scene).
+    // A joint kind that needs an axis, and a rigid body's keys on a flexible body.
     let e = error_of("kind = \"spherical\"", "kind = \"revolute\"");
     assert!(e.contains("joints[1].axis") && e.contains("needs its axis"), "{e}");
     let e = error_of("kind = \"rigid\"", "kind = \"flexible\"");
-    assert!(e.contains("bodies[0].kind") && e.contains("not yet supported"), "{e}");
+    for x in ["bodies[0].mass", "does not take `mass`", "bodies[0].markers", "its interfaces", "bodies[0].mesh"] {
+        assert!(e.contains(x), "a rigid body's keys on a flexible body: `{x}` in\n{e}");
+    }
 }

@@ -21,6 +21,7 @@ fn body() -> ReducedBody {
     let nodes = vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.1, 0.02, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.01]];
     ReducedBody {
         name: "rod ∅ test".into(),
+        source: Some(thermoflex::reduction::source::BodySource { scene: "name = \"x\"".into(), key: "ab12".into() }),
         effects: Effects {
             elasticity: true,
             heat_conduction: true,
@@ -49,6 +50,7 @@ fn body() -> ReducedBody {
         k_ff: fill(n_f, n_f, 1.0) * 1e9,
         d_ff: fill(n_f, n_f, 2.0),
         k_ft: fill(n_f, n_t, 3.0),
+        k_tt_strain: fill(n_t, n_t, 3.5),
         c_tt: fill(n_t, n_t, 4.0),
         k_tt: fill(n_t, n_t, 5.0),
         interfaces: vec![
@@ -139,8 +141,8 @@ fn other_version_is_refused() {
     let mut bytes = file::to_bytes(&body());
     bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
     let (err, msg) = refusal("version.tflx", &bytes);
-    assert!(matches!(err, FileError::Version { found: 7, expected: 1, .. }));
-    assert!(msg.contains("written by format version 7 but this build reads version 1"), "{msg}");
+    assert!(matches!(err, FileError::Version { found: 7, expected: FORMAT_VERSION, .. }));
+    assert!(msg.contains(&format!("written by format version 7 but this build reads version {FORMAT_VERSION}")), "{msg}");
 }
 
 #[test]

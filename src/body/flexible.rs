@@ -14,6 +14,9 @@ use crate::reduction::{FieldRows, PointRows, ReducedBody};
 use crate::scene::Effects;
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 
+mod points;
+pub use points::BodyPoint;
+
 /// Why a body model could not be built or evaluated.
 #[derive(Debug, thiserror::Error)]
 pub enum BodyError {
@@ -106,6 +109,10 @@ pub struct FlexibleBody {
     probe: PointRows,
     field: FieldRows,
     t_ref: f64,
+    /// Total heat capacity m c, J/K.
+    heat_capacity: f64,
+    /// The strain energy's p_T block (n_t × n_t); None when thermal expansion is off.
+    k_tt_strain: Option<DMatrix<f64>>,
 }
 
 /// Components (j, l) with ε_ijl = +1 for each i: the cross-product pattern.
@@ -234,6 +241,8 @@ impl FlexibleBody {
             probe: rb.probe.clone(),
             field: rb.field.clone(),
             t_ref: rb.material.reference_temperature,
+            heat_capacity: inv.mass * rb.material.specific_heat,
+            k_tt_strain: (disp_t && rb.k_tt_strain.shape() == (rb.n_t, rb.n_t)).then(|| rb.k_tt_strain.clone()),
         })
     }
 

@@ -13,11 +13,13 @@
 //!   velocity vector, elastic, damping and thermal-stress forces and gravity.
 
 mod flexible;
+mod framed;
 mod free;
 mod rigid;
 mod thermal;
 
-pub use flexible::{BodyError, FlexibleBody, Workspace};
+pub use flexible::{BodyError, BodyPoint, FlexibleBody, Workspace};
+pub use framed::FramedMarkers;
 pub use free::{FreeBody, FreeInputs, StateLayout};
 pub use rigid::RigidBody;
 pub use thermal::{ThermalInputs, ThermalModel};

@@ -19,6 +19,7 @@
 mod assembly;
 mod element;
 mod gmsh;
+pub mod locate;
 mod mesh;
 pub mod quadrature;
 pub mod shape;

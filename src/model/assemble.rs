@@ -8,10 +8,15 @@
 //! coincide at t = 0 and the joint equations (docs/theory.md, "Joints") hold for any
 //! placement the user gives; the remaining position error is projected away.
 
+use super::monolithic::ScheduledThermal;
+use super::probe::Statistic;
 use super::{BodyEntry, BodyKind, DriverInfo, Model, Point, Probe, ProbeKind, RunSettings};
-use crate::body::RigidBody;
+use crate::body::{Body, FlexibleBody, FramedMarkers, RigidBody};
+use crate::reduction::ReducedBody;
 use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
-use crate::scene::{AxisRef, BodyKindName, Component, JointKindName, ProbeKindName, SystemScene, split_marker_ref};
+use crate::scene::{
+    AxisRef, BodyKindName, Component, JointKindName, ProbeItem, ProbeKindName, SystemScene, split_marker_ref,
+};
 use nalgebra::{DVector, Matrix3, Unit, UnitQuaternion, Vector3};
 
 /// Why a model could not be assembled.
@@ -38,11 +43,31 @@ fn frame_with_z(axis: &Vector3<f64>) -> Matrix3<f64> {
 /// One side of a joint while the model is assembled.
 enum Side {
     Ground(Vector3<f64>),
-    Body { body: usize, position: Vector3<f64> },
+    Body { body: usize, marker: usize },
 }
 
-/// Assemble a validated general scene (see [`crate::scene::load_any`]) into a model.
-pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
+/// A body while the model is assembled.
+enum Building {
+    Rigid(RigidBody),
+    Flexible(FramedMarkers<FlexibleBody>),
+}
+
+impl Building {
+    /// Add a marker with frame `rotation` (body axes) at named marker `base`.
+    fn add_joint_marker(&mut self, base: usize, position: Vector3<f64>, rotation: Matrix3<f64>) -> usize {
+        match self {
+            Building::Rigid(r) => {
+                r.markers.push((position, rotation));
+                r.markers.len() - 1
+            }
+            Building::Flexible(f) => f.add_marker(base, rotation),
+        }
+    }
+}
+
+/// Assemble a validated general scene (see [`crate::scene::load_any`]) with the reduced
+/// bodies of its flexible bodies (named after them; see [`super::load_bodies`]) into a model.
+pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, ModelError> {
     let bad = |m: String| ModelError::Invalid(m);
     let vec = |a: &[f64; 3]| Vector3::from(*a);
     let axis_of = |key: &str, a: &Option<AxisRef>| -> Result<Option<Vector3<f64>>, ModelError> {
@@ -52,23 +77,42 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
         }
     };
 
-    // Bodies: the named markers first (index = position in the scene's list), then one
-    // marker per joint side, added below.
-    let mut rigid: Vec<RigidBody> = Vec::new();
+    // Bodies: the named markers first (index = position in the scene's list: a rigid body's
+    // markers, a flexible body's interfaces), then one marker per joint side, added below.
+    let mut built: Vec<Building> = Vec::new();
     let mut placement: Vec<UnitQuaternion<f64>> = Vec::new();
+    let mut flexible = Vec::new();
     for (i, b) in s.bodies.iter().enumerate() {
-        if b.kind != BodyKindName::Rigid {
-            return Err(bad(format!("bodies[{i}] `{}`: only rigid bodies in a general scene for now", b.name)));
-        }
-        let (Some(mass), Some(j)) = (b.mass, b.inertia) else {
-            return Err(bad(format!("bodies[{i}] `{}`: a rigid body needs mass and inertia", b.name)));
-        };
-        let inertia = Matrix3::from_fn(|r, c| j[r][c]);
-        let mut body = RigidBody::from_com(mass, vec(&b.center_of_mass), inertia);
-        for m in &b.markers {
-            body = body.with_marker(vec(&m.position), Matrix3::identity());
-        }
-        rigid.push(body);
+        let key = format!("bodies[{i}] `{}`", b.name);
+        built.push(match b.kind {
+            BodyKindName::Rigid => {
+                let (Some(mass), Some(j)) = (b.mass, b.inertia) else {
+                    return Err(bad(format!("{key}: a rigid body needs mass and inertia")));
+                };
+                let inertia = Matrix3::from_fn(|r, c| j[r][c]);
+                let mut body = RigidBody::from_com(mass, vec(&b.center_of_mass), inertia);
+                for m in &b.markers {
+                    body = body.with_marker(vec(&m.position), Matrix3::identity());
+                }
+                Building::Rigid(body)
+            }
+            BodyKindName::Flexible => {
+                let rb = reduced
+                    .iter()
+                    .find(|r| r.name == b.name)
+                    .ok_or_else(|| bad(format!("{key}: no reduced body was given for it")))?;
+                let body = FlexibleBody::try_new(rb).map_err(|e| bad(format!("{key}: {e}")))?;
+                let names: Vec<&str> = rb.interfaces.iter().map(|x| x.name.as_str()).collect();
+                if names != b.marker_names() {
+                    return Err(bad(format!(
+                        "{key}: the reduced body's interfaces {names:?} are not the scene's {:?}",
+                        b.marker_names()
+                    )));
+                }
+                flexible.push((i, body.clone()));
+                Building::Flexible(FramedMarkers::new(body))
+            }
+        });
         placement.push(match &b.orientation {
             Some(o) => UnitQuaternion::from_axis_angle(&Unit::new_normalize(vec(&o.axis)), o.angle),
             None => UnitQuaternion::identity(),
@@ -82,11 +126,9 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
         }
         let b = s.bodies.iter().position(|x| x.name == body).ok_or_else(|| bad(format!("{key}: no body `{body}`")))?;
         let m = s.bodies[b]
-            .markers
-            .iter()
-            .find(|x| x.name == marker)
+            .marker_index(marker)
             .ok_or_else(|| bad(format!("{key}: body `{body}` has no marker `{marker}`")))?;
-        Ok(Side::Body { body: b, position: vec(&m.position) })
+        Ok(Side::Body { body: b, marker: m })
     };
 
     // Joints: the global frame at t = 0, then a marker on each body side.
@@ -118,10 +160,13 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
         let mut attach = |key: &str, r: &str| -> Result<(Attach, Option<(usize, usize)>), ModelError> {
             Ok(match side(key, r)? {
                 Side::Ground(p) => (Attach::Ground(Frame { position: p, rotation: frame }), None),
-                Side::Body { body, position } => {
+                Side::Body { body, marker } => {
                     let local = placement[body].to_rotation_matrix().matrix().transpose() * frame;
-                    let marker = rigid[body].markers.len();
-                    rigid[body].markers.push((position, local));
+                    let position = match &s.bodies[body].markers.get(marker) {
+                        Some(m) if s.bodies[body].kind == BodyKindName::Rigid => vec(&m.position),
+                        _ => Vector3::zeros(),
+                    };
+                    let marker = built[body].add_joint_marker(marker, position, local);
                     (Attach::Marker { body, marker }, Some((body, marker)))
                 }
             })
@@ -135,14 +180,32 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
     let gravity = s.loads.gravity.map(|g| vec(&g)).unwrap_or_else(Vector3::zeros);
     let mut mechanism = Mechanism::new(gravity);
     let mut extent: f64 = 1.0;
-    for (i, (b, body)) in s.bodies.iter().zip(rigid).enumerate() {
+    for (i, (b, body)) in s.bodies.iter().zip(built).enumerate() {
         let q = placement[i];
-        let mut v = DVector::zeros(6);
+        let r = vec(&b.position);
+        extent = extent.max(r.norm());
+        let body: Box<dyn Body> = match body {
+            Building::Rigid(r) => Box::new(r),
+            Building::Flexible(f) => Box::new(f),
+        };
+        let n_f = body.n_f();
+        let mut v = DVector::zeros(6 + n_f);
         v.fixed_rows_mut::<3>(0).copy_from(&vec(&b.velocity));
         // The body's angular velocity coordinates are in body axes.
         v.fixed_rows_mut::<3>(3).copy_from(&(q.inverse() * vec(&b.angular_velocity)));
-        extent = extent.max(vec(&b.position).norm());
-        mechanism.add_body(&b.name, Box::new(body), Pose::rigid(vec(&b.position), q), v)?;
+        mechanism.add_body(&b.name, body, Pose { r, rot: q, p_f: vec![0.0; n_f] }, v)?;
+    }
+    // Each heated flexible body's reduced heat equation, driven by its patch signals.
+    for (i, b) in s.bodies.iter().enumerate() {
+        let Some(rb) = reduced.iter().find(|r| r.name == b.name && b.kind == BodyKindName::Flexible) else {
+            continue;
+        };
+        if rb.effects.heat_conduction && rb.n_t > 0 {
+            let thermal = ScheduledThermal::new(&b.patches, rb)
+                .map_err(|e| bad(format!("bodies[{i}] `{}`: {e}", b.name)))?;
+            let z0 = thermal.initial_state();
+            mechanism.attach_first_order(i, Box::new(thermal), z0)?;
+        }
     }
     for (kind, a, b) in joints {
         mechanism.add_joint(kind, a, b)?;
@@ -174,20 +237,30 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
     }
     mechanism.make_consistent(1e-12 * extent)?;
 
+    let cx = Resolve { s, drivers: &drivers, flexible: &flexible };
     let probes = s
         .probes
         .iter()
         .enumerate()
-        .map(|(i, p)| probe(s, &drivers, i, p).map(|kind| Probe { name: p.name.clone(), kind }))
+        .map(|(i, p)| probe(&cx, i, p).map(|kind| Probe { name: p.name.clone(), kind }))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Model {
         name: s.name.clone(),
         mechanism,
-        bodies: s.bodies.iter().map(|b| BodyEntry { name: b.name.clone(), kind: BodyKind::Rigid }).collect(),
+        bodies: s
+            .bodies
+            .iter()
+            .map(|b| BodyEntry {
+                name: b.name.clone(),
+                kind: match b.kind {
+                    BodyKindName::Rigid => BodyKind::Rigid,
+                    BodyKindName::Flexible => BodyKind::Flexible,
+                },
+            })
+            .collect(),
         drivers,
         probes,
-        flexible: Vec::new(),
-        reference_temperature: Vec::new(),
+        flexible,
         settings: RunSettings {
             end_time: s.solver.end_time,
             step: s.solver.step,
@@ -199,13 +272,16 @@ pub fn build_system(s: &SystemScene) -> Result<Model, ModelError> {
     })
 }
 
+/// What probes are resolved against.
+struct Resolve<'a> {
+    s: &'a SystemScene,
+    drivers: &'a [DriverInfo],
+    flexible: &'a [(usize, FlexibleBody)],
+}
+
 /// A probe of the scene resolved to model indices.
-fn probe(
-    s: &SystemScene,
-    drivers: &[DriverInfo],
-    i: usize,
-    p: &crate::scene::ProbeItem,
-) -> Result<ProbeKind, ModelError> {
+fn probe(cx: &Resolve, i: usize, p: &ProbeItem) -> Result<ProbeKind, ModelError> {
+    let (s, drivers) = (cx.s, cx.drivers);
     let key = format!("probes[{i}] `{}`", p.name);
     let bad = |m: &str| ModelError::Invalid(format!("{key}: {m}"));
     let point = |r: &Option<String>| -> Result<Point, ModelError> {
@@ -216,8 +292,37 @@ fn probe(
             return Ok(Point::Ground(Vector3::from(x)));
         }
         let b = s.bodies.iter().position(|x| x.name == body).ok_or_else(|| bad("no such body"))?;
-        let m = s.bodies[b].markers.iter().position(|x| x.name == marker).ok_or_else(|| bad("no such marker"))?;
+        let m = s.bodies[b].marker_index(marker).ok_or_else(|| bad("no such marker"))?;
         Ok(Point::Marker { body: b, marker: m })
+    };
+    // The flexible body of a flexible-body probe: (index into the model's flexible bodies, body).
+    let flexible = || -> Result<(usize, &FlexibleBody), ModelError> {
+        let name = p.body.as_deref().ok_or_else(|| bad("a body is missing"))?;
+        let b = s.bodies.iter().position(|x| x.name == name).ok_or_else(|| bad("no such body"))?;
+        let k = cx.flexible.iter().position(|(i, _)| *i == b).ok_or_else(|| bad("the body is not flexible"))?;
+        Ok((k, &cx.flexible[k].1))
+    };
+    // Interfaces `from` and `to` of that body (default: its first two).
+    let chord = |body: &FlexibleBody| -> Result<(usize, usize), ModelError> {
+        let index = |r: &Option<String>, default: usize| -> Result<usize, ModelError> {
+            match r {
+                None if default < body.n_interfaces() => Ok(default),
+                None => Err(bad("the body has fewer than two interfaces: give `from` and `to`")),
+                Some(r) => match point(&Some(r.clone()))? {
+                    Point::Marker { marker, .. } => Ok(marker),
+                    Point::Ground(_) => Err(bad("expected a marker of the body, not a ground point")),
+                },
+            }
+        };
+        let (a, b) = (index(&p.from, 0)?, index(&p.to, 1)?);
+        if a == b {
+            return Err(bad("`from` and `to` must be different markers"));
+        }
+        Ok((a, b))
+    };
+    let body_point = |body: &FlexibleBody| -> Result<crate::body::BodyPoint, ModelError> {
+        let x = p.point.ok_or_else(|| bad("a point is missing"))?;
+        body.point(x).map_err(|e| ModelError::Invalid(format!("{key}.point: {e}")))
     };
     let component = p.component.map(|c| match c {
         Component::X => 0,
@@ -262,5 +367,40 @@ fn probe(
         },
         ProbeKindName::ConstraintResidual => ProbeKind::ConstraintResidual,
         ProbeKindName::EulerNormError => ProbeKind::EulerNormError,
+        ProbeKindName::ChordDeflection => {
+            let (flexible, body) = flexible()?;
+            let (a, b) = chord(body)?;
+            ProbeKind::ChordDeflection { flexible, point: body_point(body)?, a, b, component }
+        }
+        ProbeKindName::Elongation => {
+            let (flexible, body) = flexible()?;
+            let (a, b) = chord(body)?;
+            ProbeKind::Elongation { flexible, a, b }
+        }
+        ProbeKindName::Temperature => {
+            let (flexible, body) = flexible()?;
+            ProbeKind::Temperature { flexible, point: body_point(body)? }
+        }
+        ProbeKindName::TemperatureMin | ProbeKindName::TemperatureMax | ProbeKindName::TemperatureMean => {
+            let (flexible, body) = flexible()?;
+            let nodes = match &p.region {
+                None => None,
+                Some(r) => {
+                    let n = body.nodes_within(r.min, r.max);
+                    if n.is_empty() {
+                        return Err(ModelError::Invalid(format!("{key}.region: no node of the body lies in it")));
+                    }
+                    Some(n)
+                }
+            };
+            let statistic = match p.kind {
+                ProbeKindName::TemperatureMin => Statistic::Min,
+                ProbeKindName::TemperatureMax => Statistic::Max,
+                _ => Statistic::Mean,
+            };
+            ProbeKind::TemperatureRange { flexible, nodes, statistic }
+        }
+        ProbeKindName::StrainEnergy => ProbeKind::StrainEnergy { flexible: flexible()?.0 },
+        ProbeKindName::ThermalEnergy => ProbeKind::ThermalEnergy { flexible: flexible()?.0 },
     })
 }

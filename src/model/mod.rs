@@ -8,12 +8,14 @@
 //! state is built per run, so one read-only [`Model`] serves any number of runs.
 
 mod assemble;
+mod bodies;
 pub mod monolithic;
 mod probe;
 mod run;
 mod slider_crank;
 
 pub use assemble::{ModelError, build_system};
+pub use bodies::{BodyOrigin, BodyProgress, load_bodies};
 pub use probe::{DriverInfo, Point, Probe, ProbeKind, Sampler};
 pub use run::{Flow, Observer, Recorder, RunReport, simulate};
 pub use slider_crank::{CRANK, ROD, SLIDER, slider_crank};
@@ -96,8 +98,6 @@ pub struct Model {
     pub probes: Vec<Probe>,
     /// Copies of the flexible bodies (for their outputs) with their body indices.
     pub flexible: Vec<(usize, FlexibleBody)>,
-    /// T_ref of each flexible body, K.
-    pub reference_temperature: Vec<f64>,
     /// How to run it.
     pub settings: RunSettings,
 }
@@ -133,7 +133,6 @@ impl Model {
         let cx = probe::ProbeContext {
             drivers: &self.drivers,
             flexible: &self.flexible,
-            reference_temperature: &self.reference_temperature,
         };
         row.clear();
         row.push(solver.time());

@@ -7,7 +7,7 @@ use super::slider_crank::{ROD, SLIDER, slider_crank};
 use crate::body::{FlexibleBody, ThermalInputs, ThermalModel};
 use crate::mechanism::{FirstOrder, Mechanism, MechanismError};
 use crate::reduction::{PatchKind, ReducedBody};
-use crate::scene::{MechanismSpec, PatchLoad, Scene, Signal};
+use crate::scene::{MechanismSpec, PatchLoad, PatchSpec, Scene, Signal};
 use crate::solver::{GeneralizedAlpha, SolverError};
 use nalgebra::{DMatrix, Vector3};
 
@@ -35,14 +35,12 @@ pub struct ScheduledThermal {
 }
 
 impl ScheduledThermal {
-    /// Pair the body's thermal model with the scene's patch signals.
-    pub fn new(scene: &Scene, rb: &ReducedBody) -> Result<ScheduledThermal, RunError> {
+    /// Pair the body's thermal model with the signals of the scene's patches `patches`.
+    pub fn new(patches: &[PatchSpec], rb: &ReducedBody) -> Result<ScheduledThermal, RunError> {
         let model = ThermalModel::new(rb).map_err(|e| RunError::Mismatch(e.to_string()))?;
         let mut signals = Vec::new();
         for p in &rb.patches {
-            let spec = scene
-                .body
-                .patches
+            let spec = patches
                 .iter()
                 .find(|s| s.name == p.name)
                 .ok_or_else(|| RunError::Mismatch(format!("patch `{}` is not in the scene", p.name)))?;
@@ -71,22 +69,17 @@ impl ScheduledThermal {
         u
     }
 
-    /// The state z at t = 0 for a body at T_ref except for the prescribed patches.
+    /// The state z at t = 0 of a body at T_ref except on its prescribed patches (which hold
+    /// their signals' values at t = 0).
+    ///
+    /// With p_T = (p_s, p_c) the field is B_s p_s + B_c p_c. A patch that starts above T_ref
+    /// cannot leave the rest of the body exactly at T_ref in the reduced basis; the state
+    /// nearest to it in the heat-capacity norm, min (ϑ − 0)ᵀ C (ϑ − 0) over the interior
+    /// coordinates, is p_s = −C̄_ss⁻¹ C̄_sc p_c, that is z = p_s + G p_c = 0 (docs/theory.md,
+    /// "Reduced heat equation"). (p_s = 0 instead would start the body in the patch's static
+    /// solution: an insulated bar whose end starts at 393 K would be at 393 K throughout.)
     pub fn initial_state(&self) -> Vec<f64> {
-        let mut p_t0 = vec![0.0; self.model.n_t()];
-        for (kind, signal, coords) in &self.signals {
-            if *kind == PatchKind::Temperature {
-                for &c in coords {
-                    p_t0[c] = signal.at(0.0) - self.reference_temperature;
-                }
-            }
-        }
-        // Only an inconsistent body fails here, and `new` already checked it against the
-        // model; fall back to the zero state rather than panic.
-        self.model
-            .initial_state(&p_t0)
-            .map(|z| z.as_slice().to_vec())
-            .unwrap_or_else(|_| vec![0.0; self.model.n_states()])
+        vec![0.0; self.model.n_states()]
     }
 
     /// The thermal model.
@@ -141,7 +134,7 @@ pub fn build(scene: &Scene, rb: &ReducedBody) -> Result<SceneModel, RunError> {
     };
     let mut mechanism = slider_crank(spec, Box::new(rod.clone()), gravity)?;
     if rb.effects.heat_conduction && rb.n_t > 0 {
-        let thermal = ScheduledThermal::new(scene, rb)?;
+        let thermal = ScheduledThermal::new(&scene.body.patches, rb)?;
         let z0 = thermal.initial_state();
         mechanism.attach_first_order(ROD, Box::new(thermal), z0)?;
         mechanism.make_consistent(1e-12)?;

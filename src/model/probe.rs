@@ -2,7 +2,7 @@
 //! model by resolved indices (bodies, markers, drivers), never by the scene's names; the
 //! names live in the column headers.
 
-use crate::body::FlexibleBody;
+use crate::body::{BodyPoint, FlexibleBody};
 use crate::solver::GeneralizedAlpha;
 use nalgebra::{Matrix3, Vector3};
 
@@ -37,15 +37,28 @@ pub enum ProbeKind {
     ConstraintResidual,
     /// max over bodies of |‖q‖ − 1| of the Euler parameters.
     EulerNormError,
-    /// Deflection of the flexible body's mid-span point relative to the chord between its
-    /// first two markers, body axes, m; `component` 1 (y) or 2 (z).
-    ChordDeflection { flexible: usize, component: usize },
-    /// Change of the distance between the flexible body's first two markers, m.
-    Elongation { flexible: usize },
-    /// Largest nodal temperature of a flexible body, K.
-    TemperatureMax { flexible: usize },
-    /// Volume-weighted mean temperature of a flexible body, K.
-    TemperatureMean { flexible: usize },
+    /// Displacement of a point of flexible body `flexible` relative to the chord between its
+    /// interfaces `a` and `b`, body axes, m; `component` 0, 1, 2 or all three.
+    ChordDeflection { flexible: usize, point: BodyPoint, a: usize, b: usize, component: Option<usize> },
+    /// Change of the distance between interfaces `a` and `b` of a flexible body, m.
+    Elongation { flexible: usize, a: usize, b: usize },
+    /// Temperature at a point of a flexible body, K.
+    Temperature { flexible: usize, point: BodyPoint },
+    /// Lowest, highest or mean nodal temperature of a flexible body (over `nodes`, or the
+    /// whole body when `None`), K.
+    TemperatureRange { flexible: usize, nodes: Option<Vec<usize>>, statistic: Statistic },
+    /// Strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of a flexible body, J.
+    StrainEnergy { flexible: usize },
+    /// Heat stored above T_ref, m c (T_mean − T_ref), J.
+    ThermalEnergy { flexible: usize },
+}
+
+/// Which statistic of a set of nodal temperatures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Statistic {
+    Min,
+    Max,
+    Mean,
 }
 
 /// A named probe.
@@ -60,7 +73,9 @@ impl Probe {
     /// vector probe without a component.
     pub fn columns(&self) -> Vec<String> {
         match self.kind {
-            ProbeKind::Position { component: None, .. } | ProbeKind::Velocity { component: None, .. } => {
+            ProbeKind::Position { component: None, .. }
+            | ProbeKind::Velocity { component: None, .. }
+            | ProbeKind::ChordDeflection { component: None, .. } => {
                 ["x", "y", "z"].iter().map(|c| format!("{}.{c}", self.name)).collect()
             }
             _ => vec![self.name.clone()],
@@ -78,10 +93,10 @@ impl Probe {
             ProbeKind::DirectionAngle { .. } | ProbeKind::DriverAngle { .. } => "rad",
             ProbeKind::DriverTorque { .. } => "N m",
             ProbeKind::DriverPower { .. } => "W",
-            ProbeKind::KineticEnergy { .. } => "J",
+            ProbeKind::KineticEnergy { .. } | ProbeKind::StrainEnergy { .. } | ProbeKind::ThermalEnergy { .. } => "J",
             ProbeKind::ConstraintResidual => "m or rad",
             ProbeKind::EulerNormError => "1",
-            ProbeKind::TemperatureMax { .. } | ProbeKind::TemperatureMean { .. } => "K",
+            ProbeKind::Temperature { .. } | ProbeKind::TemperatureRange { .. } => "K",
         }
     }
 }
@@ -92,8 +107,6 @@ pub(crate) struct ProbeContext<'a> {
     pub drivers: &'a [DriverInfo],
     /// The flexible bodies' copies and their body indices.
     pub flexible: &'a [(usize, FlexibleBody)],
-    /// T_ref per flexible body, K.
-    pub reference_temperature: &'a [f64],
 }
 
 /// A driver as the probes see it.
@@ -187,23 +200,34 @@ impl Sampler {
                         .fold(0.0, f64::max);
                     row.push(e);
                 }
-                ProbeKind::ChordDeflection { flexible, component } => {
-                    let (b, body) = &cx.flexible[*flexible];
-                    row.push(body.midspan_deflection(&s.config(*b))[component - 1]);
+                ProbeKind::ChordDeflection { flexible, point, a, b, component } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    push3(row, body.chord_deflection(point, *a, *b, &s.config(*i)), *component);
                 }
-                ProbeKind::Elongation { flexible } => {
-                    let (b, body) = &cx.flexible[*flexible];
-                    row.push(body.elongation(&s.config(*b)));
+                ProbeKind::Elongation { flexible, a, b } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    row.push(body.elongation_between(*a, *b, &s.config(*i)));
                 }
-                ProbeKind::TemperatureMax { flexible } | ProbeKind::TemperatureMean { flexible } => {
-                    let (b, body) = &cx.flexible[*flexible];
-                    let (t_max, t_mean) = if body.n_t() > 0 {
-                        body.temperature_summary(s.config(*b).p_t)
-                    } else {
-                        let t_ref = cx.reference_temperature[*flexible];
-                        (t_ref, t_ref)
-                    };
-                    row.push(if matches!(probe.kind, ProbeKind::TemperatureMax { .. }) { t_max } else { t_mean });
+                ProbeKind::Temperature { flexible, point } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    row.push(body.point_temperature(point, s.config(*i).p_t));
+                }
+                ProbeKind::TemperatureRange { flexible, nodes, statistic } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    let (lo, hi, mean) = body.temperature_range(nodes.as_deref(), s.config(*i).p_t);
+                    row.push(match statistic {
+                        Statistic::Min => lo,
+                        Statistic::Max => hi,
+                        Statistic::Mean => mean,
+                    });
+                }
+                ProbeKind::StrainEnergy { flexible } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    row.push(body.strain_energy(&s.config(*i)));
+                }
+                ProbeKind::ThermalEnergy { flexible } => {
+                    let (i, body) = &cx.flexible[*flexible];
+                    row.push(body.thermal_energy(s.config(*i).p_t));
                 }
             }
         }

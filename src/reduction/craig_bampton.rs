@@ -34,6 +34,9 @@ pub enum ReductionError {
     Numerics { stage: &'static str, message: String },
     #[error("body.{key}: {message}")]
     Setup { key: String, message: String },
+    /// The body cache or the body's record could not be read or written.
+    #[error("{0}")]
+    Cache(String),
 }
 
 /// The stages of a reduction, reported to a progress callback as they start.
@@ -180,6 +183,7 @@ pub fn reduce_with_progress(
     let mut frequencies_hz = Vec::new();
     let mut k_ff = DMatrix::zeros(0, 0);
     let mut k_ft = DMatrix::zeros(0, n_t);
+    let mut k_tt_strain = DMatrix::zeros(n_t, n_t);
     if elastic || expands {
         progress(Stage::StructuralConstraintModes, None);
         let k_red = structure.transform(&model.stiffness);
@@ -225,6 +229,17 @@ pub fn reduce_with_progress(
             let x = k_ii_factor.solve(&load.rows(0, structure.n_i()).into_owned());
             structure.scatter_internal(&x, &mut b_ft, 0);
             lap(Stage::ThermallyInducedModes, &mut times, &mut clock);
+        }
+        // The strain energy's p_T block (docs/theory.md, "Strain energy"):
+        // B_fTᵀ K B_fT − B_fTᵀ K_uT B_TT − (…)ᵀ + B_TTᵀ K_θθ B_TT, K_θθ = 9 K_b α²/ρ · m.
+        if let (Some(t), Some(load)) = (&thermal, &thermal_load) {
+            let m = &body.material;
+            let bulk = m.youngs_modulus / (3.0 * (1.0 - 2.0 * m.poisson_ratio));
+            let own = (9.0 * bulk * m.expansion * m.expansion / m.density)
+                * (t.b_tt.transpose() * linalg::sparse_times(&model.mass, &t.b_tt));
+            let cross = b_ft.transpose() * load;
+            let stiff = b_ft.transpose() * linalg::sparse_times(&k_red, &b_ft);
+            k_tt_strain = symmetrize(&(stiff - &cross - cross.transpose() + own));
         }
         if elastic {
             k_ff = symmetrize(&(b_ff.transpose() * linalg::sparse_times(&k_red, &b_ff)));
@@ -282,8 +297,10 @@ pub fn reduce_with_progress(
             (code, perm.iter().map(|&p| e.nodes[p]).collect())
         })
         .collect();
+    let source = super::source::BodySource::of(scene, base_dir).map_err(ReductionError::Cache)?;
     let reduced = ReducedBody {
         name: scene.name.clone(),
+        source: Some(source),
         effects,
         material: body.material,
         n_f,
@@ -297,6 +314,7 @@ pub fn reduce_with_progress(
         k_ff,
         d_ff,
         k_ft,
+        k_tt_strain,
         c_tt,
         k_tt,
         interfaces: interface_rows,

@@ -8,11 +8,13 @@
 //!
 //! The online stages (body, mechanism, FMI) read only [`ReducedBody`].
 
+pub mod cache;
 mod craig_bampton;
 pub mod eigen;
 pub mod file;
 pub mod invariants;
 pub mod linalg;
+pub mod source;
 
 pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce, reduce_with_progress};
 
@@ -34,6 +36,9 @@ pub use invariants::Invariants;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReducedBody {
     pub name: String,
+    /// The scene it was reduced from and its content key (`None` for a body built in code).
+    #[serde(default)]
+    pub source: Option<source::BodySource>,
     /// The effects this body was reduced for.
     pub effects: Effects,
     pub material: Material,
@@ -60,6 +65,10 @@ pub struct ReducedBody {
     pub d_ff: DMatrix<f64>,
     /// K̄_fT = B_ffᵀ (K B_fT − K_uT B_TT) (n_f×n_t).
     pub k_ft: DMatrix<f64>,
+    /// The p_T block of the strain energy, B_fTᵀ K B_fT − B_fTᵀ K_uT B_TT − B_TTᵀ K_uTᵀ B_fT
+    /// + B_TTᵀ K_θθ B_TT (n_t×n_t; zero without thermal expansion): with K̄_ff and K̄_fT it
+    /// gives the strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of any reduced state.
+    pub k_tt_strain: DMatrix<f64>,
     /// C̄_TT = B_TTᵀ C B_TT (n_t×n_t).
     pub c_tt: DMatrix<f64>,
     /// K̄_TT = B_TTᵀ (K_T + H) B_TT (n_t×n_t), conduction plus convection.

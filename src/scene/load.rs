@@ -116,6 +116,14 @@ pub fn system_from_toml_str(text: &str, origin: &str) -> Result<SystemScene, Sce
     if c.issues.is_empty() { Ok(scene) } else { Err(invalid_at(text, origin, &c.issues)) }
 }
 
+/// Check a general scene (for example one built in code, or completed from body files) for
+/// the problems the TOML schema cannot express; the error lists every issue with its key path.
+pub fn validate_system(scene: &SystemScene) -> Result<(), SceneError> {
+    let mut c = Checker::default();
+    c.system(scene);
+    listed(&c.issues)
+}
+
 /// Parse and validate a scene from TOML text; `origin` names the text in errors.
 pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
     if declares_general_format(text) {
@@ -134,7 +142,11 @@ pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
 /// Check a scene (for example one built in code) for the problems the TOML schema cannot
 /// express; the error lists every issue with its key path.
 pub fn validate(scene: &Scene) -> Result<(), SceneError> {
-    let found = issues(scene);
+    listed(&issues(scene))
+}
+
+/// The issues of a scene without a file, one per line.
+fn listed(found: &[Issue]) -> Result<(), SceneError> {
     if found.is_empty() {
         return Ok(());
     }

@@ -17,11 +17,11 @@ mod validate;
 pub use effects::{Effect, EffectOrigin, EffectStatus, Effects};
 pub use load::{
     DEFAULT_SCENE, SceneError, SceneFile, any_from_toml_str, default_scene, from_toml_str, load, load_any,
-    load_with_dir, system_from_toml_str, to_toml_string, validate,
+    load_with_dir, system_from_toml_str, to_toml_string, validate, validate_system,
 };
 pub use system::{
     AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, GroundSpec, JointItem, JointKindName,
-    MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene, split_marker_ref,
+    MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene, body_key, split_marker_ref,
 };
 
 /// A complete scene.

@@ -5,7 +5,10 @@
 //! These are plain serde types, like [`super::Scene`]; the model layer
 //! (`crate::model::System`) resolves the names and builds the mechanism.
 
-use super::{Loads, OutputSettings, SolverSettings};
+use super::{
+    BodySpec, BoxRegion, EffectSwitches, FrameSpec, InterfaceSpec, Loads, Material, MeshSource, OutputSettings,
+    PatchSpec, ReductionSettings, Scene, SolverSettings,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -98,6 +101,52 @@ pub struct BodyItem {
     /// Initial angular velocity, global, rad/s (made consistent likewise).
     #[serde(default)]
     pub angular_velocity: [f64; 3],
+    /// Flexible bodies: the mesh (its interfaces are the body's markers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshSource>,
+    /// Flexible bodies: the material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<Material>,
+    /// Flexible bodies: the structural interfaces, which are the body's markers.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interfaces: Vec<InterfaceSpec>,
+    /// Flexible bodies: the thermal patches.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub patches: Vec<PatchSpec>,
+    /// Flexible bodies: how the body frame is attached (default `chord`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<FrameSpec>,
+    /// Flexible bodies: the reduction settings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reduction: Option<ReductionSettings>,
+    /// Flexible bodies: effects forced on or off (unset ones are inferred).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effects: Option<EffectSwitches>,
+    /// Flexible bodies: a reduced-body file (`thermoflex reduce`) to use instead of reducing,
+    /// relative to the scene file. With a body section beside it, the two must agree.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_file: Option<String>,
+}
+
+impl BodyItem {
+    /// True when the body declares a body section (`mesh`) rather than only a body file.
+    pub fn has_body_section(&self) -> bool {
+        self.mesh.is_some()
+    }
+
+    /// The names of the body's markers: a rigid body's `markers`, a flexible body's
+    /// interfaces.
+    pub fn marker_names(&self) -> Vec<&str> {
+        match self.kind {
+            BodyKindName::Rigid => self.markers.iter().map(|m| m.name.as_str()).collect(),
+            BodyKindName::Flexible => self.interfaces.iter().map(|m| m.name.as_str()).collect(),
+        }
+    }
+
+    /// The index of marker `name` (see [`BodyItem::marker_names`]).
+    pub fn marker_index(&self, name: &str) -> Option<usize> {
+        self.marker_names().iter().position(|m| *m == name)
+    }
 }
 
 /// A named body point.
@@ -218,9 +267,16 @@ pub struct ProbeItem {
     /// The driver of `driver_torque` and `driver_power`.
     #[serde(default)]
     pub driver: Option<String>,
-    /// The body of `kinetic_energy` (every body when absent).
+    /// The body of `kinetic_energy` (every body when absent) and of the flexible-body probes.
     #[serde(default)]
     pub body: Option<String>,
+    /// A point of a flexible body, body axes, m (`temperature`, `chord_deflection`).
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    /// The node set of `temperature_min`, `temperature_max`, `temperature_mean`: the nodes
+    /// inside this box (body axes, m); the whole body when absent.
+    #[serde(default)]
+    pub region: Option<BoxRegion>,
 }
 
 /// A vector component.
@@ -255,6 +311,25 @@ pub enum ProbeKindName {
     ConstraintResidual,
     /// Largest |‖q‖ − 1| of the bodies' Euler parameters.
     EulerNormError,
+    /// Displacement of a flexible body's point relative to the chord between two of its
+    /// markers (`from`, `to`; default its first two), body axes, m.
+    ChordDeflection,
+    /// Change of the distance between two markers of a flexible body (`from`, `to`; default
+    /// its first two), m.
+    Elongation,
+    /// Temperature at a point of a flexible body (interpolated in the element that
+    /// contains it), K.
+    Temperature,
+    /// Lowest nodal temperature of a flexible body or of its nodes in `region`, K.
+    TemperatureMin,
+    /// Highest nodal temperature, K.
+    TemperatureMax,
+    /// Mean temperature (weighted by heat capacity; by node in a `region`), K.
+    TemperatureMean,
+    /// Strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of a flexible body, J.
+    StrainEnergy,
+    /// Heat stored in a flexible body above its reference temperature, J.
+    ThermalEnergy,
 }
 
 /// The ground's built-in points and axes, which a scene may use without declaring them.
@@ -286,6 +361,57 @@ impl SystemScene {
     }
 }
 
+impl SystemScene {
+    /// The format-1 scene of flexible body `i`'s section — what its reduction reads (mesh,
+    /// material, interfaces, patches, frame, reduction, effects and gravity; no mechanism);
+    /// `None` for a rigid body or one given only as a body file.
+    pub fn body_scene(&self, i: usize) -> Option<Scene> {
+        let b = self.bodies.get(i)?;
+        if b.kind != BodyKindName::Flexible {
+            return None;
+        }
+        Some(Scene {
+            name: b.name.clone(),
+            body: BodySpec {
+                mesh: b.mesh.clone()?,
+                material: b.material?,
+                interfaces: b.interfaces.clone(),
+                patches: b.patches.clone(),
+                frame: b.frame.unwrap_or_default(),
+                rigid: false,
+            },
+            mechanism: None,
+            loads: self.loads.clone(),
+            effects: b.effects.unwrap_or_default(),
+            reduction: b.reduction.clone().unwrap_or_default(),
+            solver: SolverSettings::default(),
+            output: OutputSettings::default(),
+        })
+    }
+}
+
+impl BodyItem {
+    /// Fill the body section of a flexible body given only as a body file from the scene its
+    /// file records (see [`SystemScene::body_scene`]).
+    pub fn fill_section(&mut self, from: &Scene) {
+        self.mesh = Some(from.body.mesh.clone());
+        self.material = Some(from.body.material);
+        self.interfaces = from.body.interfaces.clone();
+        self.patches = from.body.patches.clone();
+        self.frame = Some(from.body.frame);
+        self.reduction = Some(from.reduction.clone());
+        self.effects = Some(from.effects);
+    }
+}
+
+/// The key path in a general scene of a key of body `i`'s format-1 scene
+/// ([`SystemScene::body_scene`]): `body.mesh.radius` → `bodies[i].mesh.radius`,
+/// `reduction.thermal_modes` → `bodies[i].reduction.thermal_modes`.
+pub fn body_key(i: usize, key: &str) -> String {
+    let rest = if key == "body" { "" } else { key.strip_prefix("body.").unwrap_or(key) };
+    if rest.is_empty() { format!("bodies[{i}]") } else { format!("bodies[{i}].{rest}") }
+}
+
 /// Splits `body.marker` at its first dot.
 pub fn split_marker_ref(r: &str) -> Option<(&str, &str)> {
     r.split_once('.').filter(|(b, m)| !b.is_empty() && !m.is_empty())
@@ -311,7 +437,7 @@ impl super::validate::Checker {
         }
         self.unique_names("bodies", s.bodies.iter().map(|b| b.name.as_str()));
         for (i, b) in s.bodies.iter().enumerate() {
-            self.body_item(&format!("bodies[{i}]"), b);
+            self.body_item(s, i, b);
         }
         self.unique_names("joints", s.joints.iter().map(|j| j.name.as_str()));
         for (i, j) in s.joints.iter().enumerate() {
@@ -350,15 +476,100 @@ impl super::validate::Checker {
         }
     }
 
-    fn body_item(&mut self, key: &str, b: &BodyItem) {
+    fn body_item(&mut self, s: &SystemScene, i: usize, b: &BodyItem) {
+        let key = format!("bodies[{i}]");
+        let key = key.as_str();
         self.item_name(&format!("{key}.name"), &b.name);
-        if b.kind == BodyKindName::Flexible {
-            self.fail(
-                format!("{key}.kind"),
-                "flexible bodies are not yet supported in a general (format = 2) scene: write the flexible \
-                 body as `[body]` with a `[mechanism]` (format 1), or make this body rigid",
-            );
+        self.vec3(&format!("{key}.position"), &b.position, "m");
+        if let Some(o) = &b.orientation {
+            self.direction(&format!("{key}.orientation.axis"), &o.axis);
+            self.finite(&format!("{key}.orientation.angle"), o.angle, "rad");
+        }
+        self.vec3(&format!("{key}.velocity"), &b.velocity, "m/s");
+        self.vec3(&format!("{key}.angular_velocity"), &b.angular_velocity, "rad/s");
+        match b.kind {
+            BodyKindName::Rigid => self.rigid_body(key, b),
+            BodyKindName::Flexible => self.flexible_body(s, i, b),
+        }
+    }
+
+    /// A flexible body: its section is checked as format 1 checks `[body]` (with the key
+    /// paths of this scene), and the rigid body's keys are refused.
+    fn flexible_body(&mut self, s: &SystemScene, i: usize, b: &BodyItem) {
+        let key = format!("bodies[{i}]");
+        let rigid_keys = [
+            ("mass", b.mass.is_some()),
+            ("inertia", b.inertia.is_some()),
+            ("center_of_mass", b.center_of_mass != [0.0; 3]),
+            ("markers", !b.markers.is_empty()),
+        ];
+        for (name, given) in rigid_keys {
+            if given {
+                let why = if name == "markers" {
+                    "a flexible body's markers are its interfaces (`interfaces`)"
+                } else {
+                    "a flexible body's mass properties come from its mesh and material"
+                };
+                self.fail(format!("{key}.{name}"), format!("a flexible body does not take `{name}`: {why}"));
+            }
+        }
+        if b.body_file.as_deref().is_some_and(|f| f.trim().is_empty()) {
+            self.fail(format!("{key}.body_file"), "expected the path of a reduced-body file, got an empty string");
+        }
+        let Some(scene) = s.body_scene(i) else {
+            // Either a body file alone (its section is read from the file, then checked), or
+            // a section without its mesh or material.
+            if b.body_file.is_none() || b.material.is_some() || !b.interfaces.is_empty() || !b.patches.is_empty() {
+                for (name, missing) in [("mesh", b.mesh.is_none()), ("material", b.material.is_none())] {
+                    if missing {
+                        self.fail(
+                            format!("{key}.{name}"),
+                            format!(
+                                "a flexible body needs its `{name}` (with `interfaces` and `patches`), or only a \
+                                 `body_file` to load"
+                            ),
+                        );
+                    }
+                }
+            }
             return;
+        };
+        for issue in super::validate::issues(&scene) {
+            // The scene-wide keys are checked once for the whole scene.
+            let own = issue.key.starts_with("body") || issue.key.starts_with("reduction") || issue.key.starts_with("effects");
+            if own {
+                self.fail(body_key(i, &issue.key), issue.message.replace("body.", ""));
+            }
+        }
+        if b.interfaces.is_empty() {
+            self.fail(format!("{key}.interfaces"), "a flexible body needs at least one interface (its markers)");
+        }
+        if b.effects.and_then(|e| e.gravity) == Some(false) && s.loads.gravity.is_some_and(|g| g.iter().any(|x| *x != 0.0)) {
+            self.fail(
+                format!("{key}.effects.gravity"),
+                "gravity acts on every body of a general scene: remove this switch, or remove loads.gravity",
+            );
+        }
+    }
+
+    fn rigid_body(&mut self, key: &str, b: &BodyItem) {
+        let flexible_keys = [
+            ("mesh", b.mesh.is_some()),
+            ("material", b.material.is_some()),
+            ("interfaces", !b.interfaces.is_empty()),
+            ("patches", !b.patches.is_empty()),
+            ("frame", b.frame.is_some()),
+            ("reduction", b.reduction.is_some()),
+            ("effects", b.effects.is_some()),
+            ("body_file", b.body_file.is_some()),
+        ];
+        for (name, given) in flexible_keys {
+            if given {
+                self.fail(
+                    format!("{key}.{name}"),
+                    format!("a rigid body does not take `{name}` (only flexible bodies do; set kind = \"flexible\")"),
+                );
+            }
         }
         match b.mass {
             None => self.fail(format!("{key}.mass"), "a rigid body needs its mass, kg"),
@@ -376,13 +587,6 @@ impl super::validate::Checker {
             self.item_name(&format!("{key}.markers[{k}].name"), &m.name);
             self.vec3(&format!("{key}.markers[{k}].position"), &m.position, "m");
         }
-        self.vec3(&format!("{key}.position"), &b.position, "m");
-        if let Some(o) = &b.orientation {
-            self.direction(&format!("{key}.orientation.axis"), &o.axis);
-            self.finite(&format!("{key}.orientation.angle"), o.angle, "rad");
-        }
-        self.vec3(&format!("{key}.velocity"), &b.velocity, "m/s");
-        self.vec3(&format!("{key}.angular_velocity"), &b.angular_velocity, "rad/s");
     }
 
     fn inertia(&mut self, key: &str, j: &[[f64; 3]; 3]) {
@@ -427,8 +631,10 @@ impl super::validate::Checker {
                 self.fail(key, format!("no body `{body}` (bodies: {})", bodies()));
                 false
             }
-            Some(b) if !b.markers.iter().any(|m| m.name == marker) => {
-                let names = b.markers.iter().map(|m| m.name.clone());
+            // A body given only as a body file: its markers are checked once the file is read.
+            Some(b) if b.kind == BodyKindName::Flexible && !b.has_body_section() => true,
+            Some(b) if b.marker_index(marker).is_none() => {
+                let names = b.marker_names().into_iter().map(String::from);
                 self.fail(key, format!("body `{body}` has no marker `{marker}` (its markers: {})", list(names)));
                 false
             }
@@ -521,6 +727,12 @@ impl super::validate::Checker {
             self.fail(format!("{key}.name"), "`time` is the history's first column; choose another name");
         }
         use ProbeKindName as K;
+        let need_point = |c: &mut Self, p: &ProbeItem| -> Option<[f64; 3]> {
+            if p.point.is_none() {
+                c.fail(format!("{key}.point"), format!("a `{}` probe needs `point` (body axes, m)", kind_name(p.kind)));
+            }
+            p.point
+        };
         let need = |c: &mut Self, field: &str, v: &Option<String>| -> Option<String> {
             if v.is_none() {
                 c.fail(format!("{key}.{field}"), format!("a `{}` probe needs `{field}`", kind_name(p.kind)));
@@ -566,6 +778,44 @@ impl super::validate::Checker {
                 &["body"]
             }
             K::ConstraintResidual | K::EulerNormError => &[],
+            K::ChordDeflection | K::Elongation => {
+                let body = self.flexible_ref(s, key, p);
+                if p.kind == K::ChordDeflection && need_point(self, p).is_some() {
+                    self.vec3(&format!("{key}.point"), &p.point.unwrap_or_default(), "m");
+                }
+                for (field, v) in [("from", &p.from), ("to", &p.to)] {
+                    if let (Some(m), Some(b)) = (v, body) {
+                        if self.marker_ref(s, &format!("{key}.{field}"), m)
+                            && split_marker_ref(m).is_some_and(|(x, _)| x != b)
+                        {
+                            self.fail(format!("{key}.{field}"), format!("expected a marker of body `{b}`, got `{m}`"));
+                        }
+                    }
+                }
+                if p.kind == K::ChordDeflection { &["body", "point", "from", "to", "component"] } else { &["body", "from", "to"] }
+            }
+            K::Temperature => {
+                self.flexible_ref(s, key, p);
+                if need_point(self, p).is_some() {
+                    self.vec3(&format!("{key}.point"), &p.point.unwrap_or_default(), "m");
+                }
+                &["body", "point"]
+            }
+            K::TemperatureMin | K::TemperatureMax | K::TemperatureMean => {
+                self.flexible_ref(s, key, p);
+                if let Some(BoxRegion { min, max }) = &p.region {
+                    self.vec3(&format!("{key}.region.min"), min, "m");
+                    self.vec3(&format!("{key}.region.max"), max, "m");
+                    if (0..3).any(|i| min[i] > max[i]) {
+                        self.fail(format!("{key}.region"), "expected min <= max in every component");
+                    }
+                }
+                &["body", "region"]
+            }
+            K::StrainEnergy | K::ThermalEnergy => {
+                self.flexible_ref(s, key, p);
+                &["body"]
+            }
         };
         let given = [
             ("marker", p.marker.is_some()),
@@ -576,10 +826,40 @@ impl super::validate::Checker {
             ("component", p.component.is_some()),
             ("driver", p.driver.is_some()),
             ("body", p.body.is_some()),
+            ("point", p.point.is_some()),
+            ("region", p.region.is_some()),
         ];
         for (field, present) in given {
             if present && !used.contains(&field) {
                 self.fail(format!("{key}.{field}"), format!("a `{}` probe does not use `{field}`", kind_name(p.kind)));
+            }
+        }
+    }
+}
+
+impl super::validate::Checker {
+    /// The `body` of a flexible-body probe: present, and a flexible body.
+    fn flexible_ref<'s>(&mut self, s: &'s SystemScene, key: &str, p: &ProbeItem) -> Option<&'s str> {
+        let flexible = || list(s.bodies.iter().filter(|b| b.kind == BodyKindName::Flexible).map(|b| b.name.clone()));
+        let Some(name) = &p.body else {
+            self.fail(
+                format!("{key}.body"),
+                format!("a `{}` probe needs `body` (flexible bodies: {})", kind_name(p.kind), flexible()),
+            );
+            return None;
+        };
+        match s.body(name) {
+            Some(b) if b.kind == BodyKindName::Flexible => Some(b.name.as_str()),
+            Some(_) => {
+                self.fail(
+                    format!("{key}.body"),
+                    format!("`{name}` is rigid; a `{}` probe reads a flexible body (flexible bodies: {})", kind_name(p.kind), flexible()),
+                );
+                None
+            }
+            None => {
+                self.fail(format!("{key}.body"), format!("no body `{name}` (flexible bodies: {})", flexible()));
+                None
             }
         }
     }
@@ -597,5 +877,13 @@ pub fn kind_name(k: ProbeKindName) -> &'static str {
         ProbeKindName::KineticEnergy => "kinetic_energy",
         ProbeKindName::ConstraintResidual => "constraint_residual",
         ProbeKindName::EulerNormError => "euler_norm_error",
+        ProbeKindName::ChordDeflection => "chord_deflection",
+        ProbeKindName::Elongation => "elongation",
+        ProbeKindName::Temperature => "temperature",
+        ProbeKindName::TemperatureMin => "temperature_min",
+        ProbeKindName::TemperatureMax => "temperature_max",
+        ProbeKindName::TemperatureMean => "temperature_mean",
+        ProbeKindName::StrainEnergy => "strain_energy",
+        ProbeKindName::ThermalEnergy => "thermal_energy",
     }
 }

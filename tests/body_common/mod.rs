@@ -201,6 +201,7 @@ pub fn build(spec: Spec) -> Synth {
     };
     let rb = ReducedBody {
         name: "synthetic".into(),
+        source: None,
         effects: spec.effects,
         material: Material::steel(),
         n_f,
@@ -214,6 +215,7 @@ pub fn build(spec: Spec) -> Synth {
         k_ff,
         d_ff,
         k_ft,
+        k_tt_strain: DMatrix::zeros(n_t, n_t),
         c_tt,
         k_tt,
         interfaces,

@@ -16,7 +16,9 @@ use thermoflex::output::contour::{ContourPanel, Projection, temperature_contours
 use thermoflex::output::csv::HistoryWriter;
 use thermoflex::output::plot::line_plot;
 use thermoflex::output::vtk::{self, CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid};
-use thermoflex::reduction::{self, ReducedBody};
+use thermoflex::model::{BodyOrigin, build_system, load_bodies};
+use thermoflex::reduction::cache::{BodyCache, Cached};
+use thermoflex::reduction::{self, ReducedBody, Stage};
 use thermoflex::scene::{SceneFile, SystemScene};
 use thermoflex::solver::GeneralizedAlpha;
 
@@ -36,12 +38,16 @@ pub struct Args {
     /// Override the scene's step, s.
     #[arg(long)]
     step: Option<f64>,
+    /// Body cache of a general scene's flexible bodies (default: `bodies` in the output
+    /// folder, or $THERMOFLEX_CACHE when set).
+    #[arg(long)]
+    cache: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
     if let Some(path) = &args.scene {
-        if let (SceneFile::System(s), _) = thermoflex::scene::load_any(path).map_err(|e| e.to_string())? {
-            return run_system(&args, s);
+        if let (SceneFile::System(s), base) = thermoflex::scene::load_any(path).map_err(|e| e.to_string())? {
+            return run_system(&args, s, &base);
         }
     }
     let (mut scene, base) = common::read_scene(args.scene.as_deref())?;
@@ -325,9 +331,13 @@ fn write_contours(out: &Path, name: &str, shots: &[Snapshot], rb: &ReducedBody) 
 }
 
 /// A general (format 2) scene: the library's run with its files and a progress bar.
-fn run_system(args: &Args, mut scene: SystemScene) -> Result<(), String> {
+fn run_system(args: &Args, mut scene: SystemScene, base: &Path) -> Result<(), String> {
     if args.body.is_some() {
-        return Err("--body: a general scene reduces its own flexible bodies; --body is for a format 1 scene".into());
+        return Err(
+            "--body: a general scene names each flexible body's file in its section (`body_file`); --body is for a \
+             format 1 scene"
+                .into(),
+        );
     }
     for (option, value) in [("--end-time", args.end_time), ("--step", args.step)] {
         if let Some(v) = value {
@@ -342,9 +352,37 @@ fn run_system(args: &Args, mut scene: SystemScene) -> Result<(), String> {
     if let Some(h) = args.step {
         scene.solver.step = h;
     }
-    let model = thermoflex::model::build_system(&scene).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scene.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create output folder {}: {e}", out.display()))?;
+    let cache_dir = args
+        .cache
+        .clone()
+        .or_else(|| std::env::var_os("THERMOFLEX_CACHE").map(PathBuf::from))
+        .unwrap_or_else(|| out.join("bodies"));
+    let cache = BodyCache::new(cache_dir);
+    let bar = common::StageBar::new(Stage::ALL.len(), "reduce");
+    let loaded = load_bodies(&mut scene, base, &cache, &mut |_, name, stage, detail| {
+        let index = Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0);
+        let label = format!("{name}: {}", stage.label());
+        match detail {
+            None => bar.stage(index, &label),
+            Some(p) => bar.fraction(index, &label, p.converged as u64, p.requested as u64, "(pairs converged)"),
+        }
+    });
+    bar.finish();
+    let loaded = loaded.map_err(|e| format!("scene `{}`: {e}", scene.name))?;
+    for (rb, origin) in &loaded {
+        let how = match origin {
+            BodyOrigin::File(p) => format!("loaded {}", p.display()),
+            BodyOrigin::Cache(Cached::Loaded(p)) => format!("unchanged, loaded {}", p.display()),
+            BodyOrigin::Cache(Cached::Reduced(p, r)) => {
+                format!("reduced in {:.2} s ({} nodes), stored {}", r.total_seconds, r.nodes, p.display())
+            }
+        };
+        println!("  body {:<12} p_f {:>3}, p_T {:>3}: {how}", rb.name, rb.n_f, rb.n_t);
+    }
+    let reduced: Vec<ReducedBody> = loaded.into_iter().map(|(rb, _)| rb).collect();
+    let model = build_system(&scene, &reduced).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     let mut files = RunFiles::new(&out, scene.output.plots);
     let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"));
     let report = thermoflex::model::simulate(&model, &mut (&mut files, &mut progress));

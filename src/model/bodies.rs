@@ -1,0 +1,82 @@
+//! The reduced bodies of a general scene: each flexible body reduced once and cached by the
+//! content of its section, or loaded from the body file the scene names (and refused when
+//! that file was reduced from a different section).
+
+use super::ModelError;
+use crate::reduction::cache::{BodyCache, Cached};
+use crate::reduction::eigen::EigenProgress;
+use crate::reduction::source::check_matches;
+use crate::reduction::{ReducedBody, Stage, file};
+use crate::scene::{BodyKindName, SystemScene, validate_system};
+use std::path::{Path, PathBuf};
+
+/// Where a flexible body's reduced body came from.
+#[derive(Debug)]
+pub enum BodyOrigin {
+    /// The scene's `body_file`.
+    File(PathBuf),
+    /// The body cache (loaded, or reduced now).
+    Cache(Cached),
+}
+
+/// Progress of [`load_bodies`]: the body (index, name), then the reduction's stage and
+/// eigensolver progress as in [`crate::reduction::reduce_with_progress`].
+pub type BodyProgress<'a> = dyn FnMut(usize, &str, Stage, Option<EigenProgress>) + 'a;
+
+/// The reduced body of every flexible body of `s` (named after it), in scene order, with
+/// where each came from. A body given only as a `body_file` gets its section from the scene
+/// the file records, and the scene is validated again with it (so its markers are checked);
+/// a body with both a section and a file must match the file.
+pub fn load_bodies(
+    s: &mut SystemScene,
+    base: &Path,
+    cache: &BodyCache,
+    progress: &mut BodyProgress,
+) -> Result<Vec<(ReducedBody, BodyOrigin)>, ModelError> {
+    let mut out = Vec::new();
+    let mut filled = false;
+    for i in 0..s.bodies.len() {
+        let b = &s.bodies[i];
+        if b.kind != BodyKindName::Flexible {
+            continue;
+        }
+        let key = format!("bodies[{i}]");
+        let name = b.name.clone();
+        let (mut rb, origin) = match &b.body_file {
+            Some(f) => {
+                let path = if Path::new(f).is_absolute() { PathBuf::from(f) } else { base.join(f) };
+                let rb = file::load(&path).map_err(|e| ModelError::Invalid(format!("{key}.body_file: {e}")))?;
+                match s.body_scene(i) {
+                    Some(section) => check_matches(&rb, &section)
+                        .map_err(|m| ModelError::Invalid(format!("{key}.body_file {}: {m}", path.display())))?,
+                    None => {
+                        let recorded = rb.source.as_ref().ok_or_else(|| {
+                            ModelError::Invalid(format!(
+                                "{key}.body_file {}: the file does not record the body section it was reduced \
+                                 from; give the section (mesh, material, interfaces, patches) in the scene",
+                                path.display()
+                            ))
+                        })?;
+                        let recorded = recorded.parse().map_err(|m| ModelError::Invalid(format!("{key}.body_file: {m}")))?;
+                        s.bodies[i].fill_section(&recorded);
+                        filled = true;
+                    }
+                }
+                (rb, BodyOrigin::File(path))
+            }
+            None => {
+                let section = s.body_scene(i).ok_or_else(|| ModelError::Invalid(format!("{key}: no body section")))?;
+                let (rb, how) = cache
+                    .get_or_reduce(&section, base, &mut |stage, p| progress(i, &name, stage, p))
+                    .map_err(|e| ModelError::Invalid(format!("{key} `{name}`: {e}")))?;
+                (rb, BodyOrigin::Cache(how))
+            }
+        };
+        rb.name = name;
+        out.push((rb, origin));
+    }
+    if filled {
+        validate_system(s).map_err(|e| ModelError::Invalid(e.to_string()))?;
+    }
+    Ok(out)
+}
