@@ -31,7 +31,12 @@ fn run(model: &Model) -> Recorder {
 /// equation K1 cos θ4 − K2 cos θ2 + K3 = cos(θ2 − θ4), written as
 /// P cos θ4 + Q sin θ4 = R and solved by the half-angle substitution.
 fn freudenstein(theta2: f64) -> f64 {
-    let (k1, k2, k3) = (D / A, D / C, (A * A - B * B + C * C + D * D) / (2.0 * A * C));
+    freudenstein_with([A, B, C, D], theta2)
+}
+
+/// As [`freudenstein`] for link lengths `[a, b, c, d]` (crank, coupler, rocker, ground).
+pub fn freudenstein_with([a, b, c, d]: [f64; 4], theta2: f64) -> f64 {
+    let (k1, k2, k3) = (d / a, d / c, (a * a - b * b + c * c + d * d) / (2.0 * a * c));
     let p = k1 - theta2.cos();
     let q = -theta2.sin();
     let r = k2 * theta2.cos() - k3;
@@ -42,12 +47,21 @@ fn freudenstein(theta2: f64) -> f64 {
     2.0 * u.atan()
 }
 
+/// `x − y` wrapped into (−π, π].
+pub fn angle_difference(x: f64, y: f64) -> f64 {
+    (x - y + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
 #[test]
 fn rocker_angle_follows_freudenstein() {
     let s = scene();
     let model = build_system(&s, &[]).expect("the four-bar assembles");
     let rec = run(&model);
-    let (t, crank, rocker) = (rec.column("time"), rec.column("crank_angle"), rec.column("rocker_angle"));
+    let (t, crank, rocker) = (
+        rec.column("time").expect("a history column"),
+        rec.column("crank_angle").expect("a history column"),
+        rec.column("rocker_angle").expect("a history column"),
+    );
     assert_eq!(t.len(), 1001, "every step is sampled over 1 s");
     // The closed form at t = 0 is the scene's placement (108.63°).
     assert!((freudenstein(0.0) - 1.8959394827657874).abs() < 1e-12, "{}", freudenstein(0.0));
@@ -57,9 +71,7 @@ fn rocker_angle_follows_freudenstein() {
         assert!((crank[k] - 10.0 * t[k]).abs() < 1e-9, "crank angle {} at t = {}", crank[k], t[k]);
         let expected = freudenstein(crank[k]);
         // The rocker angle is unwrapped; the closed form is in (0, π).
-        let diff =
-            (rocker[k] - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-        worst = worst.max(diff.abs());
+        worst = worst.max(angle_difference(rocker[k], expected).abs());
     }
     // Index-3 generalized-α holds the position constraints to the Newton tolerance, so
     // the configuration is exact up to it: 1e-6 rad is the bound.
@@ -77,7 +89,11 @@ fn driver_power_equals_rate_of_kinetic_energy() {
         s.solver.step = h;
         s.solver.end_time = 0.7;
         let rec = run(&build_system(&s, &[]).unwrap());
-        let (t, p, e) = (rec.column("time"), rec.column("motor_power"), rec.column("kinetic_energy"));
+        let (t, p, e) = (
+            rec.column("time").expect("a history column"),
+            rec.column("motor_power").expect("a history column"),
+            rec.column("kinetic_energy").expect("a history column"),
+        );
         let (mut work, mut worst) = (0.0, 0.0_f64);
         for k in 1..t.len() {
             work += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
@@ -99,12 +115,12 @@ fn driver_power_equals_rate_of_kinetic_energy() {
 #[test]
 fn constraints_and_euler_parameters_stay_bounded() {
     let rec = run(&build_system(&scene(), &[]).unwrap());
-    let phi = rec.column("constraint_residual").into_iter().fold(0.0, f64::max);
-    let q = rec.column("euler_norm_error").into_iter().fold(0.0, f64::max);
+    let phi = rec.column("constraint_residual").expect("a history column").into_iter().fold(0.0, f64::max);
+    let q = rec.column("euler_norm_error").expect("a history column").into_iter().fold(0.0, f64::max);
     assert!(phi < 1e-10, "max |Φ| = {phi}");
     assert!(q < 1e-12, "max |‖q‖ − 1| = {q}");
     // Vector probes give one column per component.
-    let z = rec.column("coupler_rocker_pin.z").iter().fold(0.0_f64, |m, z| m.max(z.abs()));
+    let z = rec.column("coupler_rocker_pin.z").expect("a history column").iter().fold(0.0_f64, |m, z| m.max(z.abs()));
     assert!(z < 1e-9, "the linkage stays in its plane: |z| up to {z}");
 }
 

@@ -142,7 +142,10 @@ fn other_version_is_refused() {
     bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
     let (err, msg) = refusal("version.tflx", &bytes);
     assert!(matches!(err, FileError::Version { found: 7, expected: FORMAT_VERSION, .. }));
-    assert!(msg.contains(&format!("written by format version 7 but this build reads version {FORMAT_VERSION}")), "{msg}");
+    assert!(
+        msg.contains(&format!("written by format version 7 but this build reads version {FORMAT_VERSION}")),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -42,6 +42,7 @@ mod mech_rod_hard;
 mod mech_rod_rigid;
 mod mech_rod_static_thermal;
 mod mech_slider_crank;
+mod model_flexible;
 mod model_four_bar;
 mod output_csv_vtk;
 mod output_plots;

@@ -12,8 +12,8 @@ use super::monolithic::ScheduledThermal;
 use super::probe::Statistic;
 use super::{BodyEntry, BodyKind, DriverInfo, Model, Point, Probe, ProbeKind, RunSettings};
 use crate::body::{Body, FlexibleBody, FramedMarkers, RigidBody};
-use crate::reduction::ReducedBody;
 use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
+use crate::reduction::ReducedBody;
 use crate::scene::{
     AxisRef, BodyKindName, Component, JointKindName, ProbeItem, ProbeKindName, SystemScene, split_marker_ref,
 };
@@ -49,7 +49,7 @@ enum Side {
 /// A body while the model is assembled.
 enum Building {
     Rigid(RigidBody),
-    Flexible(FramedMarkers<FlexibleBody>),
+    Flexible(Box<FramedMarkers<FlexibleBody>>),
 }
 
 impl Building {
@@ -110,7 +110,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
                     )));
                 }
                 flexible.push((i, body.clone()));
-                Building::Flexible(FramedMarkers::new(body))
+                Building::Flexible(Box::new(FramedMarkers::new(body)))
             }
         });
         placement.push(match &b.orientation {
@@ -186,7 +186,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
         extent = extent.max(r.norm());
         let body: Box<dyn Body> = match body {
             Building::Rigid(r) => Box::new(r),
-            Building::Flexible(f) => Box::new(f),
+            Building::Flexible(f) => f,
         };
         let n_f = body.n_f();
         let mut v = DVector::zeros(6 + n_f);
@@ -201,8 +201,8 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
             continue;
         };
         if rb.effects.heat_conduction && rb.n_t > 0 {
-            let thermal = ScheduledThermal::new(&b.patches, rb)
-                .map_err(|e| bad(format!("bodies[{i}] `{}`: {e}", b.name)))?;
+            let thermal =
+                ScheduledThermal::new(&b.patches, rb).map_err(|e| bad(format!("bodies[{i}] `{}`: {e}", b.name)))?;
             let z0 = thermal.initial_state();
             mechanism.attach_first_order(i, Box::new(thermal), z0)?;
         }

@@ -57,7 +57,8 @@ pub fn load_bodies(
                                 path.display()
                             ))
                         })?;
-                        let recorded = recorded.parse().map_err(|m| ModelError::Invalid(format!("{key}.body_file: {m}")))?;
+                        let recorded =
+                            recorded.parse().map_err(|m| ModelError::Invalid(format!("{key}.body_file: {m}")))?;
                         s.bodies[i].fill_section(&recorded);
                         filled = true;
                     }

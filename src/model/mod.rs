@@ -130,10 +130,7 @@ impl Model {
 
     /// One sample row (`time` and the probes) of the solver's current state.
     pub fn sample(&self, sampler: &mut Sampler, solver: &GeneralizedAlpha, row: &mut Vec<f64>) {
-        let cx = probe::ProbeContext {
-            drivers: &self.drivers,
-            flexible: &self.flexible,
-        };
+        let cx = probe::ProbeContext { drivers: &self.drivers, flexible: &self.flexible };
         row.clear();
         row.push(solver.time());
         sampler.sample(&self.probes, &cx, solver, row);

@@ -87,11 +87,9 @@ pub struct Recorder {
 
 impl Recorder {
     /// The history of column `name` (empty if there is no such column).
-    pub fn column(&self, name: &str) -> Vec<f64> {
-        match self.columns.iter().position(|c| c == name) {
-            Some(j) => self.rows.iter().map(|r| r[j]).collect(),
-            None => Vec::new(),
-        }
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[j]).collect())
     }
 }
 

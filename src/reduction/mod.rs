@@ -65,9 +65,9 @@ pub struct ReducedBody {
     pub d_ff: DMatrix<f64>,
     /// K̄_fT = B_ffᵀ (K B_fT − K_uT B_TT) (n_f×n_t).
     pub k_ft: DMatrix<f64>,
-    /// The p_T block of the strain energy, B_fTᵀ K B_fT − B_fTᵀ K_uT B_TT − B_TTᵀ K_uTᵀ B_fT
-    /// + B_TTᵀ K_θθ B_TT (n_t×n_t; zero without thermal expansion): with K̄_ff and K̄_fT it
-    /// gives the strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of any reduced state.
+    /// The p_T block of the strain energy (n_t×n_t; zero without thermal expansion):
+    /// B_fTᵀ K B_fT − B_fTᵀ K_uT B_TT − B_TTᵀ K_uTᵀ B_fT + B_TTᵀ K_θθ B_TT. With K̄_ff and
+    /// K̄_fT it gives the strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of any reduced state.
     pub k_tt_strain: DMatrix<f64>,
     /// C̄_TT = B_TTᵀ C B_TT (n_t×n_t).
     pub c_tt: DMatrix<f64>,

@@ -536,7 +536,8 @@ impl super::validate::Checker {
         };
         for issue in super::validate::issues(&scene) {
             // The scene-wide keys are checked once for the whole scene.
-            let own = issue.key.starts_with("body") || issue.key.starts_with("reduction") || issue.key.starts_with("effects");
+            let own =
+                issue.key.starts_with("body") || issue.key.starts_with("reduction") || issue.key.starts_with("effects");
             if own {
                 self.fail(body_key(i, &issue.key), issue.message.replace("body.", ""));
             }
@@ -544,7 +545,9 @@ impl super::validate::Checker {
         if b.interfaces.is_empty() {
             self.fail(format!("{key}.interfaces"), "a flexible body needs at least one interface (its markers)");
         }
-        if b.effects.and_then(|e| e.gravity) == Some(false) && s.loads.gravity.is_some_and(|g| g.iter().any(|x| *x != 0.0)) {
+        if b.effects.and_then(|e| e.gravity) == Some(false)
+            && s.loads.gravity.is_some_and(|g| g.iter().any(|x| *x != 0.0))
+        {
             self.fail(
                 format!("{key}.effects.gravity"),
                 "gravity acts on every body of a general scene: remove this switch, or remove loads.gravity",
@@ -792,7 +795,11 @@ impl super::validate::Checker {
                         }
                     }
                 }
-                if p.kind == K::ChordDeflection { &["body", "point", "from", "to", "component"] } else { &["body", "from", "to"] }
+                if p.kind == K::ChordDeflection {
+                    &["body", "point", "from", "to", "component"]
+                } else {
+                    &["body", "from", "to"]
+                }
             }
             K::Temperature => {
                 self.flexible_ref(s, key, p);
@@ -853,7 +860,11 @@ impl super::validate::Checker {
             Some(_) => {
                 self.fail(
                     format!("{key}.body"),
-                    format!("`{name}` is rigid; a `{}` probe reads a flexible body (flexible bodies: {})", kind_name(p.kind), flexible()),
+                    format!(
+                        "`{name}` is rigid; a `{}` probe reads a flexible body (flexible bodies: {})",
+                        kind_name(p.kind),
+                        flexible()
+                    ),
                 );
                 None
             }

@@ -19,6 +19,36 @@ pub fn read_scene(path: Option<&Path>) -> Result<(Scene, PathBuf), String> {
     }
 }
 
+/// The scene and, when `--body` names one, the reduced-body file to use for it. The file must
+/// have been reduced from the scene's body section (the difference is named otherwise);
+/// without a scene on the command line, the scene the file records is used.
+pub fn scene_and_body(
+    scene: Option<&Path>,
+    body: Option<&Path>,
+) -> Result<(Scene, PathBuf, Option<ReducedBody>), String> {
+    let Some(body_path) = body else {
+        let (s, dir) = read_scene(scene)?;
+        return Ok((s, dir, None));
+    };
+    let rb = reduction::file::load(body_path).map_err(|e| e.to_string())?;
+    let (s, dir) = match (scene, &rb.source) {
+        (None, Some(src)) => {
+            let recorded = src.parse().map_err(|e| format!("--body {}: {e}", body_path.display()))?;
+            scene::validate(&recorded)
+                .map_err(|e| format!("--body {}: the recorded scene: {e}", body_path.display()))?;
+            (recorded, PathBuf::from("."))
+        }
+        _ => read_scene(scene)?,
+    };
+    reduction::source::check_matches(&rb, &s).map_err(|e| {
+        format!(
+            "--body {}: {e}\n(reduce the scene again with `thermoflex reduce`, or give the scene it was reduced from)",
+            body_path.display()
+        )
+    })?;
+    Ok((s, dir, Some(rb)))
+}
+
 /// The output folder: the one given, or `out/<scene name>`; created if missing.
 pub fn out_dir(given: Option<&Path>, scene: &Scene) -> Result<PathBuf, String> {
     let dir = given.map(Path::to_path_buf).unwrap_or_else(|| Path::new("out").join(&scene.name));

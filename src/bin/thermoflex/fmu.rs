@@ -7,7 +7,6 @@
 use crate::common;
 use std::path::PathBuf;
 use thermoflex::fmi;
-use thermoflex::reduction;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -39,9 +38,9 @@ fn parse_version(s: &str) -> Result<fmi::FmiVersion, String> {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let (scene, base) = common::read_scene(args.scene.as_deref())?;
-    let body = match &args.body {
-        Some(p) => reduction::file::load(p).map_err(|e| e.to_string())?,
+    let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref())?;
+    let body = match body {
+        Some(rb) => rb,
         None => common::reduce_with_bar(&scene, &base)?.0,
     };
     let library = match args.library.clone().or_else(fmi::package::find_library) {

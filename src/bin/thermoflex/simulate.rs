@@ -10,15 +10,15 @@ use std::time::Instant;
 use thermoflex::body::{Body, FlexibleBody};
 use thermoflex::model::ROD;
 use thermoflex::model::monolithic::{self, QUANTITIES};
+use thermoflex::model::{BodyOrigin, build_system, load_bodies};
 use thermoflex::model::{Flow, Model, Observer};
 use thermoflex::output::RunFiles;
 use thermoflex::output::contour::{ContourPanel, Projection, temperature_contours};
 use thermoflex::output::csv::HistoryWriter;
 use thermoflex::output::plot::line_plot;
 use thermoflex::output::vtk::{self, CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid};
-use thermoflex::model::{BodyOrigin, build_system, load_bodies};
 use thermoflex::reduction::cache::{BodyCache, Cached};
-use thermoflex::reduction::{self, ReducedBody, Stage};
+use thermoflex::reduction::{ReducedBody, Stage};
 use thermoflex::scene::{SceneFile, SystemScene};
 use thermoflex::solver::GeneralizedAlpha;
 
@@ -50,7 +50,7 @@ pub fn run(args: Args) -> Result<(), String> {
             return run_system(&args, s, &base);
         }
     }
-    let (mut scene, base) = common::read_scene(args.scene.as_deref())?;
+    let (mut scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref())?;
     if let Some(t) = args.end_time {
         scene.solver.end_time = t;
     }
@@ -59,8 +59,8 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     thermoflex::scene::validate(&scene).map_err(|e| e.to_string())?;
     let out = common::out_dir(args.out.as_deref(), &scene)?;
-    let rb = match &args.body {
-        Some(path) => reduction::file::load(path).map_err(|e| e.to_string())?,
+    let rb = match body {
+        Some(rb) => rb,
         None => common::reduce_with_bar(&scene, &base)?.0,
     };
     let model = monolithic::build(&scene, &rb).map_err(|e| e.to_string())?;

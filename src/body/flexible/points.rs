@@ -27,9 +27,7 @@ impl FlexibleBody {
             });
             BodyError::Input {
                 what: format!("point {x:?} of body `{}`", self.name),
-                message: format!(
-                    "no element of the body contains it (body axes, m; the mesh spans {lo:?} to {hi:?})"
-                ),
+                message: format!("no element of the body contains it (body axes, m; the mesh spans {lo:?} to {hi:?})"),
             }
         })?;
         Ok(BodyPoint { position: Vector3::from(x), weights })

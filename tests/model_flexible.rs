@@ -1,0 +1,319 @@
+//! Flexible bodies in general scenes: a heated cantilever against the closed form of a bar
+//! bowed by a linear temperature profile, a bar alone at rest against the conduction series,
+//! the heated four-bar against Freudenstein's equation with its links' current chord lengths
+//! and the motor's work against the change of kinetic and strain energy, and the body cache
+//! and body-file checks.
+
+use crate::model_four_bar::{angle_difference, freudenstein_with};
+use std::path::{Path, PathBuf};
+use thermoflex::model::{BodyOrigin, Model, Recorder, build_system, load_bodies, simulate};
+use thermoflex::reduction::cache::{BodyCache, Cached};
+use thermoflex::reduction::{ReducedBody, file};
+use thermoflex::scene::{SceneFile, SystemScene, any_from_toml_str};
+
+fn scene_text(name: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)).unwrap()
+}
+
+fn parse(text: &str) -> SystemScene {
+    match any_from_toml_str(text, "<test scene>").unwrap_or_else(|e| panic!("{e}")) {
+        SceneFile::System(s) => s,
+        SceneFile::Single(_) => panic!("a general scene"),
+    }
+}
+
+/// A fresh folder for one test.
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("thermoflex-model-flexible-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn bodies(s: &mut SystemScene, cache: &Path) -> Vec<(ReducedBody, BodyOrigin)> {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    load_bodies(s, &base, &BodyCache::new(cache), &mut |_, _, _, _| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn model(text: &str, cache: &Path) -> Model {
+    let mut s = parse(text);
+    let reduced: Vec<ReducedBody> = bodies(&mut s, cache).into_iter().map(|(rb, _)| rb).collect();
+    build_system(&s, &reduced).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(model: &Model) -> Recorder {
+    let mut rec = Recorder::default();
+    let report = simulate(model, &mut rec);
+    assert!(report.completed(), "the run failed: {:?}", report.failure);
+    rec
+}
+
+fn last(rec: &Recorder, column: &str) -> f64 {
+    *rec.column(column).expect("a history column").last().unwrap()
+}
+
+/// The cantilever with its top face at T_ref + ΔT and its bottom face at T_ref: at steady
+/// state the temperature is linear across the height h, the bar takes the stress-free
+/// curvature κ = α ΔT / h, and the mid-span bow from the weld–tip chord is κ L² / 8, the
+/// tip deflection κ L² / 2.
+#[test]
+fn cantilever_bows_as_a_linear_temperature_profile_bends_it() {
+    let text = scene_text("cantilever_heated.toml")
+        .replace("temperature = { time = [0.0, 1.0], value = [293.15, 393.15] } }", "temperature = 393.15 }")
+        .replace(
+            "[[joints]]",
+            "[[bodies.patches]]\nname = \"cold_face\"\nfaces = { set = \"lateral\", within = { min = [-1.0, -1.0, \
+             -1.0], max = [1.0, -0.0099, 1.0] } }\nload = { kind = \"temperature\", temperature = 293.15 }\n\n[[joints]]",
+        )
+        .replace("end_time = 20.0", "end_time = 40.0")
+        .replace("point = [0.2, 0.01, 0.0]", "point = [0.2, 0.0037, 0.0013]");
+    let rec = run(&model(&text, &temp_dir("cantilever")));
+    let (alpha, dt, h, l) = (1.2e-5, 100.0, 0.02, 0.4);
+    let kappa = alpha * dt / h;
+    let bow = last(&rec, "bow");
+    let tip = last(&rec, "tip.y");
+    println!(
+        "cantilever: bow {bow:.6e} m (κL²/8 = {:.6e}), tip {tip:.6e} m (−κL²/2 = {:.6e})",
+        kappa * l * l / 8.0,
+        -kappa * l * l / 2.0
+    );
+    // The bow is measured from the chord between the two end faces, so the rigid (RBE2)
+    // end faces, which hold their cross-sections from expanding unevenly, hardly touch it.
+    assert!((bow / (kappa * l * l / 8.0) - 1.0).abs() < 5e-3, "bow {bow} m");
+    // The tip deflection also carries the weld face's restraint (measured 1.7 % more).
+    assert!((tip / (-kappa * l * l / 2.0) - 1.0).abs() < 0.025, "tip deflection {tip} m");
+    // The linear profile is in the quadratic elements' span, so a point between nodes
+    // interpolates it exactly (to the run's distance from steady state).
+    let expected = 293.15 + dt * (0.0037 + 0.01) / h;
+    let t_point = last(&rec, "T_heated_face");
+    assert!((t_point - expected).abs() < 0.01, "T at (0.2, 0.0037, 0.0013) = {t_point}, expected {expected}");
+    assert!((last(&rec, "T_centre") - 343.15).abs() < 0.01);
+    assert!((last(&rec, "T_mean") - 343.15).abs() < 0.01);
+    let e = rec.column("strain_energy").expect("a history column");
+    assert!(e.iter().all(|&x| x >= -1e-9), "strain energy is non-negative");
+}
+
+/// 1-D conduction in a bar of length L insulated at x = L whose end x = 0 is raised by ΔT at
+/// t = 0: T = T0 + ΔT (1 − Σ 4/((2n+1)π) sin(k_n x) e^{−a k_n² t}), k_n = (2n+1)π/(2L).
+fn conduction_series(x: f64, t: f64) -> f64 {
+    let (a, l) = (45.0 / (7870.0 * 460.0), 0.1);
+    let s: f64 = (0..400)
+        .map(|n| {
+            let m = (2 * n + 1) as f64 * std::f64::consts::PI;
+            let k = m / (2.0 * l);
+            4.0 / m * (k * x).sin() * (-a * k * k * t).exp()
+        })
+        .sum();
+    293.15 + 100.0 * (1.0 - s)
+}
+
+#[test]
+fn bar_alone_at_rest_follows_the_conduction_series() {
+    let rec = run(&model(&scene_text("bar_heat_conduction.toml"), &temp_dir("bar")));
+    let t = rec.column("time").expect("a history column");
+    let mut worst: f64 = 0.0;
+    for (x, name) in [(0.025, "T_25mm"), (0.05, "T_50mm"), (0.1, "T_far_end")] {
+        let col = rec.column(name).expect("a history column");
+        for k in 0..t.len() {
+            // After the first seconds: the step at t = 0 is resolved by the basis's time
+            // scales from 3 s on (at 5 s the error is 0.03 K).
+            if t[k] >= 20.0 {
+                worst = worst.max((col[k] - conduction_series(x, t[k])).abs());
+            }
+        }
+    }
+    println!("bar alone: temperatures within {worst:.2e} K of the series from t = 20 s to 600 s");
+    // Measured 1.2e-3 K: the basis's time scales follow the transient.
+    assert!(worst < 0.01, "off the conduction series by {worst} K");
+    // At rest, it stays at rest.
+    assert!(rec.column("kinetic_energy").expect("a history column").iter().all(|&e| e == 0.0));
+    // The stored heat is m c (T_mean − T_ref).
+    let m_c = 7870.0 * 0.1 * 0.01 * 0.01 * 460.0;
+    assert!((last(&rec, "heat_stored") - m_c * (last(&rec, "T_mean") - 293.15)).abs() < 1e-6 * m_c * 100.0);
+}
+
+/// The four-bar's kinematics depend only on its pin-to-pin distances: with the coupler's and
+/// the rocker's current chord lengths (their elongation probes, heating and elastic
+/// stretch included) Freudenstein's equation gives the rocker angle exactly.
+#[test]
+fn heated_four_bar_closes_with_its_current_chord_lengths() {
+    let rec = run(&model(&scene_text("four_bar_heated.toml"), &temp_dir("four-bar")));
+    let (crank, rocker) =
+        (rec.column("crank_angle").expect("a history column"), rec.column("rocker_angle").expect("a history column"));
+    let (ec, er) = (
+        rec.column("coupler_elongation").expect("a history column"),
+        rec.column("rocker_elongation").expect("a history column"),
+    );
+    let (mut worst, mut rigid): (f64, f64) = (0.0, 0.0);
+    for k in 0..crank.len() {
+        let exact = freudenstein_with([0.10, 0.35 + ec[k], 0.30 + er[k], 0.40], crank[k]);
+        worst = worst.max(angle_difference(rocker[k], exact).abs());
+        rigid = rigid.max(angle_difference(rocker[k], freudenstein_with([0.10, 0.35, 0.30, 0.40], crank[k])).abs());
+    }
+    let grown = ec.last().unwrap();
+    println!(
+        "heated four-bar: rocker angle within {worst:.2e} rad of Freudenstein with the chord lengths (the rigid lengths: {rigid:.2e} rad); coupler grew {grown:.3e} m"
+    );
+    assert!(worst < 1e-8, "rocker angle off Freudenstein (current lengths) by {worst} rad");
+    // The heating matters: the coupler grows by ~0.2 mm, which turns the rocker measurably.
+    assert!(*grown > 1e-4 && rigid > 100.0 * worst, "growth {grown} m, rigid-length error {rigid} rad");
+    let phi = rec.column("constraint_residual").expect("a history column").into_iter().fold(0.0, f64::max);
+    let q = rec.column("euler_norm_error").expect("a history column").into_iter().fold(0.0, f64::max);
+    assert!(phi < 1e-10 && q < 1e-12, "max |Φ| = {phi}, max |‖q‖ − 1| = {q}");
+    assert!(last(&rec, "coupler_T_max") <= 593.15 + 1e-6, "no temperature above the band's");
+}
+
+/// With the band held at T_ref and no damping, the motor's work is the change of kinetic
+/// and strain energy (no gravity); the defect is the integrator's, O(h²). The crank runs at
+/// 40 rad/s so that the links' inertia loads strain them enough for the strain energy to
+/// count (at 10 rad/s it is below the integrator's defect).
+#[test]
+fn flexible_four_bar_motor_work_is_the_change_of_energy() {
+    let cache = temp_dir("four-bar-energy");
+    let defect = |h: f64| {
+        let text = scene_text("four_bar_heated.toml")
+            .replace("value = [293.15, 593.15]", "value = [293.15, 293.15]")
+            .replace("speed = 10.0", "speed = 40.0")
+            .replace("end_time = 1.0", "end_time = 0.25")
+            .replace("step = 1e-3", &format!("step = {h:e}"));
+        let rec = run(&model(&text, &cache));
+        let (t, p) =
+            (rec.column("time").expect("a history column"), rec.column("motor_power").expect("a history column"));
+        let (ke, uc, ur) = (
+            rec.column("kinetic_energy").expect("a history column"),
+            rec.column("coupler_strain_energy").expect("a history column"),
+            rec.column("rocker_strain_energy").expect("a history column"),
+        );
+        let e: Vec<f64> = (0..t.len()).map(|k| ke[k] + uc[k] + ur[k]).collect();
+        let (mut work, mut worst, mut without_u) = (0.0, 0.0_f64, 0.0_f64);
+        for k in 1..t.len() {
+            work += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
+            worst = worst.max((work - (e[k] - e[0])).abs());
+            without_u = without_u.max((work - (ke[k] - ke[0])).abs());
+        }
+        let swing =
+            ke.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - ke.iter().cloned().fold(f64::INFINITY, f64::min);
+        let u = (0..t.len()).map(|k| uc[k] + ur[k]).fold(0.0, f64::max);
+        (worst, swing, u, without_u)
+    };
+    let (d1, swing, u1, without_u) = defect(2.5e-4);
+    let (d2, _, _, _) = defect(1.25e-4);
+    println!(
+        "flexible four-bar at 40 rad/s: energy defect {d1:.3e} J (h = 2.5e-4), {d2:.3e} J (h = 1.25e-4), KE swing {swing:.3e} J, \
+         strain energy up to {u1:.3e} J (the balance without it is off by {without_u:.3e} J)"
+    );
+    // Measured 3.4e-4 of the swing at h = 2.5e-4 and 4.2x less at half the step:
+    // generalized-α's second-order error.
+    assert!(d1 < 1e-3 * swing, "motor work and energy differ by {d1} J of a {swing} J swing");
+    assert!(d2 < 0.4 * d1, "the defect falls when h halves: {d1} -> {d2}");
+    // The strain energy is part of the balance, not a rounding term.
+    assert!(without_u > 3.0 * d1, "without the strain energy the defect is {without_u} J, with it {d1} J");
+}
+
+#[test]
+fn unchanged_bodies_are_loaded_and_changed_ones_reduced() {
+    let cache = temp_dir("cache");
+    let text = scene_text("four_bar_heated.toml");
+    let mut s = parse(&text);
+    let first = bodies(&mut s, &cache);
+    assert!(first.iter().all(|(_, o)| matches!(o, BodyOrigin::Cache(Cached::Reduced(..)))));
+    let again = bodies(&mut parse(&text), &cache);
+    for ((a, _), (b, o)) in first.iter().zip(&again) {
+        assert!(matches!(o, BodyOrigin::Cache(Cached::Loaded(_))), "`{}` is loaded the second time", b.name);
+        assert_eq!(a, b, "the loaded body is the reduced one");
+    }
+    // A patch signal is an online input: the same body.
+    let hotter = bodies(&mut parse(&text.replace("value = [293.15, 593.15]", "value = [293.15, 693.15]")), &cache);
+    assert!(hotter.iter().all(|(_, o)| matches!(o, BodyOrigin::Cache(Cached::Loaded(_)))));
+    // A thicker rocker is a different body; the coupler is unchanged.
+    let thicker = text.replacen("length = 0.30, radius = 0.004", "length = 0.30, radius = 0.005", 1);
+    let changed = bodies(&mut parse(&thicker), &cache);
+    assert!(matches!(changed[0].1, BodyOrigin::Cache(Cached::Loaded(_))));
+    assert!(matches!(changed[1].1, BodyOrigin::Cache(Cached::Reduced(..))));
+}
+
+#[test]
+fn body_files_must_match_their_section() {
+    let dir = temp_dir("body-file");
+    let text = scene_text("four_bar_heated.toml");
+    let coupler = bodies(&mut parse(&text), &dir).remove(0).0;
+    let path = dir.join("coupler.tfbody");
+    file::save(&coupler, &path).unwrap();
+    let with_file = |t: &str| {
+        t.replacen(
+            "name = \"coupler\"\nkind = \"flexible\"",
+            &format!("name = \"coupler\"\nkind = \"flexible\"\nbody_file = {:?}", path.display().to_string()),
+            1,
+        )
+    };
+    // The file with its own section: accepted (and not reduced).
+    let mut s = parse(&with_file(&text));
+    let loaded = bodies(&mut s, &dir);
+    assert!(matches!(loaded[0].1, BodyOrigin::File(_)));
+    assert_eq!(loaded[0].0, coupler);
+    // An elastic section (no patches) with the heated body's file: refused, naming the keys.
+    let elastic =
+        with_file(&text).replace("[[bodies.patches]]\nname = \"hot_band\"", "[[bodies.patches_unused]]\nname = \"x\"");
+    assert!(elastic.contains("patches_unused"));
+    let mut cold = parse(&with_file(&text));
+    cold.bodies[1].patches.clear();
+    let err =
+        load_bodies(&mut cold, Path::new("."), &BodyCache::new(&dir), &mut |_, _, _, _| {}).unwrap_err().to_string();
+    for x in ["bodies[1].body_file", "different body section", "body.patches", "the body file has"] {
+        assert!(err.contains(x), "`{x}` in: {err}");
+    }
+    let mut thin = parse(&with_file(&text.replacen("radius = 0.004", "radius = 0.003", 1)));
+    let err =
+        load_bodies(&mut thin, Path::new("."), &BodyCache::new(&dir), &mut |_, _, _, _| {}).unwrap_err().to_string();
+    assert!(err.contains("body.mesh.radius: the body file has 0.004, the scene 0.003"), "{err}");
+    // A file alone: its recorded section is used, and references to it are checked.
+    let alone = with_file(&text);
+    let start = alone.find("position = [0.10, 0.0, 0.0]\norientation").unwrap();
+    let end = alone.find("[[bodies]]\nname = \"rocker\"").unwrap();
+    let keep = "position = [0.10, 0.0, 0.0]\norientation = { axis = [0.0, 0.0, 1.0], angle = 0.9479697413828936 }\n\n";
+    let alone = format!("{}{keep}{}", &alone[..start], &alone[end..]);
+    let mut s = parse(&alone);
+    assert!(s.bodies[1].mesh.is_none());
+    let loaded = bodies(&mut s, &dir);
+    assert_eq!(loaded[0].0, coupler);
+    assert_eq!(s.bodies[1].interfaces.len(), 2, "the section is filled from the file");
+    let mut bad = parse(&alone.replace("a = \"coupler.b\"", "a = \"coupler.c\""));
+    let err =
+        load_bodies(&mut bad, Path::new("."), &BodyCache::new(&dir), &mut |_, _, _, _| {}).unwrap_err().to_string();
+    assert!(err.contains("joints[2].a") && err.contains("no marker `c`") && err.contains("`a`, `b`"), "{err}");
+}
+
+#[test]
+fn flexible_probe_errors_name_the_key() {
+    let text = scene_text("four_bar_heated.toml");
+    let err = |from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        match any_from_toml_str(&text.replacen(from, to, 1), "fb.toml") {
+            Ok(_) => panic!("`{to}` accepted"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let e = err("kind = \"elongation\"\nbody = \"coupler\"", "kind = \"elongation\"\nbody = \"crank\"");
+    assert!(e.contains("body") && e.contains("`crank` is rigid") && e.contains("`coupler`, `rocker`"), "{e}");
+    let e = err(
+        "kind = \"temperature\"\nbody = \"coupler\"\npoint = [0.175, 0.0, 0.0]",
+        "kind = \"temperature\"\nbody = \"coupler\"",
+    );
+    assert!(e.contains(".point") && e.contains("needs `point`"), "{e}");
+    let e = err("b = \"coupler.a\"", "b = \"coupler.end0\"");
+    assert!(e.contains("joints[1].b") && e.contains("no marker `end0`") && e.contains("`a`, `b`"), "{e}");
+    let e = err("radius = 0.004", "radius = -0.004");
+    assert!(e.contains("bodies[1].mesh.radius") && e.contains("positive"), "{e}");
+    // A point outside the body is found when the model is built.
+    let cache = temp_dir("probe-errors");
+    let mut s = parse(&text.replace(
+        "point = [0.175, 0.0, 0.0]\n\n[[probes]]\nname = \"coupler_T_max\"",
+        "point = [0.175, 0.01, 0.0]\n\n[[probes]]\nname = \"coupler_T_max\"",
+    ));
+    let reduced: Vec<ReducedBody> = bodies(&mut s, &cache).into_iter().map(|(rb, _)| rb).collect();
+    let e = match build_system(&s, &reduced) {
+        Ok(_) => panic!("a point outside the bar was accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("band_temperature") && e.contains("no element of the body contains it"), "{e}");
+}
