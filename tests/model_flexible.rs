@@ -317,3 +317,89 @@ fn flexible_probe_errors_name_the_key() {
     };
     assert!(e.contains("band_temperature") && e.contains("no element of the body contains it"), "{e}");
 }
+
+/// The twin slider-crank (five bodies, two flexible rods on one crank pin): each slider sits
+/// where the closed form puts it for its rod's current chord length, the constraints hold,
+/// and both rods share one reduced body.
+#[test]
+fn twin_slider_crank_sliders_follow_their_rods_chord_lengths() {
+    let cache = temp_dir("twin");
+    let mut s = parse(&scene_text("twin_slider_crank.toml"));
+    let loaded = bodies(&mut s, &cache);
+    let files: Vec<&Path> = loaded
+        .iter()
+        .map(|(_, o)| match o {
+            BodyOrigin::Cache(Cached::Reduced(p, _)) | BodyOrigin::Cache(Cached::Loaded(p)) => p.as_path(),
+            BodyOrigin::File(p) => p.as_path(),
+        })
+        .collect();
+    assert_eq!(files[0], files[1], "the two rods share one body file");
+    assert!(matches!(loaded[1].1, BodyOrigin::Cache(Cached::Loaded(_))), "the second rod is loaded, not reduced");
+    let reduced: Vec<ReducedBody> = loaded.into_iter().map(|(rb, _)| rb).collect();
+    let rec = run(&build_system(&s, &reduced).unwrap());
+    let (r, e) = (0.15, 0.10);
+    let phi = rec.column("crank_angle").expect("a history column");
+    let (xa, xb) =
+        (rec.column("slider_a_x").expect("a history column"), rec.column("slider_b_x").expect("a history column"));
+    let (la, lb) = (
+        rec.column("rod_a_length_change").expect("a history column"),
+        rec.column("rod_b_length_change").expect("a history column"),
+    );
+    let mut worst: f64 = 0.0;
+    for k in 0..phi.len() {
+        let (a, b) = (0.30 + la[k], 0.30 + lb[k]);
+        let xa_exact = (a * a - e * e - r * r + 2.0 * e * r * phi[k].sin()).sqrt();
+        let xb_exact = (b * b - e * e - r * r - 2.0 * e * r * phi[k].cos()).sqrt();
+        worst = worst.max((xa[k] - xa_exact).abs()).max((xb[k] - xb_exact).abs());
+    }
+    println!("twin slider-crank: sliders within {worst:.2e} m of the closed form with the rods' chord lengths");
+    assert!(worst < 1e-10, "slider positions off the closed form by {worst} m");
+    // The rods bend (inertia loads at 100 rad/s) and grow (their bands are heated).
+    let bend = rec.column("rod_a_midspan.y").expect("a history column").iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(bend > 1e-4 && *la.last().unwrap() > 1e-4, "rod a bends {bend} m, grows {} m", la.last().unwrap());
+    assert!(la.last().unwrap() > lb.last().unwrap(), "the hotter band lengthens its rod more");
+    let phi_max = rec.column("constraint_residual").expect("a history column").into_iter().fold(0.0, f64::max);
+    let q = rec.column("euler_norm_error").expect("a history column").into_iter().fold(0.0, f64::max);
+    assert!(phi_max < 1e-10 && q < 1e-12, "max |Φ| = {phi_max}, max |‖q‖ − 1| = {q}");
+}
+
+/// The twin slider-crank with its bands held at T_ref (damping is off): the motor's work
+/// is the change of kinetic and strain energy, to the integrator's O(h²) defect.
+#[test]
+fn twin_slider_crank_motor_work_is_the_change_of_energy() {
+    let cache = temp_dir("twin-energy");
+    let defect = |h: f64| {
+        let text = scene_text("twin_slider_crank.toml")
+            .replace("value = [293.15, 693.15]", "value = [293.15, 293.15]")
+            .replace("value = [293.15, 493.15]", "value = [293.15, 293.15]")
+            .replace("end_time = 0.2", "end_time = 0.1")
+            .replace("every = 10", "every = 1")
+            .replace("step = 1e-4", &format!("step = {h:e}"));
+        let rec = run(&model(&text, &cache));
+        let col = |n: &str| rec.column(n).expect("a history column");
+        let (t, p, ke, ua, ub) = (
+            col("time"),
+            col("motor_power"),
+            col("kinetic_energy"),
+            col("rod_a_strain_energy"),
+            col("rod_b_strain_energy"),
+        );
+        let (mut work, mut worst, mut without_u) = (0.0, 0.0_f64, 0.0_f64);
+        for k in 1..t.len() {
+            work += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
+            worst = worst.max((work - (ke[k] + ua[k] + ub[k] - ke[0] - ua[0] - ub[0])).abs());
+            without_u = without_u.max((work - (ke[k] - ke[0])).abs());
+        }
+        let swing =
+            ke.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - ke.iter().cloned().fold(f64::INFINITY, f64::min);
+        (worst, swing, without_u)
+    };
+    let (d1, swing, without_u) = defect(1e-4);
+    let (d2, _, _) = defect(5e-5);
+    println!(
+        "twin slider-crank: energy defect {d1:.3e} J (h = 1e-4), {d2:.3e} J (h = 5e-5), KE swing {swing:.3e} J, without the strain energy {without_u:.3e} J"
+    );
+    assert!(d1 < 1e-3 * swing, "motor work and energy differ by {d1} J of a {swing} J swing");
+    assert!(d2 < 0.4 * d1, "the defect falls when h halves: {d1} -> {d2}");
+    assert!(without_u > 3.0 * d1, "the strain energy counts: {without_u} J without it, {d1} J with it");
+}

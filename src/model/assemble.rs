@@ -357,6 +357,7 @@ fn probe(cx: &Resolve, i: usize, p: &ProbeItem) -> Result<ProbeKind, ModelError>
                 reference: reference.normalize(),
             }
         }
+        ProbeKindName::DriverAngle => ProbeKind::DriverAngle { driver: driver()? },
         ProbeKindName::DriverTorque => ProbeKind::DriverTorque { driver: driver()? },
         ProbeKindName::DriverPower => ProbeKind::DriverPower { driver: driver()? },
         ProbeKindName::KineticEnergy => ProbeKind::KineticEnergy {

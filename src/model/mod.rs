@@ -18,7 +18,7 @@ pub use assemble::{ModelError, build_system};
 pub use bodies::{BodyOrigin, BodyProgress, load_bodies};
 pub use probe::{DriverInfo, Point, Probe, ProbeKind, Sampler};
 pub use run::{Flow, Observer, Recorder, RunReport, simulate};
-pub use slider_crank::{CRANK, ROD, SLIDER, slider_crank};
+pub use slider_crank::{CRANK, ROD, SLIDER, general_form, slider_crank};
 
 use crate::body::FlexibleBody;
 use crate::mechanism::Mechanism;

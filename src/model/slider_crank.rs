@@ -11,9 +11,14 @@
 //! the offset); its rod-side axis is the rod's body y axis, chosen at t = 0 as z × u₀ (u₀
 //! the rod direction), so the rod never passes the gimbal-lock direction (|u · z| ≤ r/L).
 
+use super::monolithic::QUANTITIES;
 use crate::body::{Body, Config, RigidBody};
 use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
-use crate::scene::MechanismSpec;
+use crate::reduction::ReducedBody;
+use crate::scene::{
+    AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, GroundSpec, JointItem, JointKindName,
+    MarkerItem, MechanismSpec, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, Scene, SystemScene,
+};
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Body index of the crank in [`slider_crank`]'s mechanism.
@@ -128,4 +133,163 @@ pub fn slider_crank(
     })?;
     mech.make_consistent(1e-13 * l.max(1.0))?;
     Ok(mech)
+}
+
+/// The slider-crank shorthand of a format-1 scene written out as a general scene: the same
+/// bodies in the same order (crank, rod, slider), the same joints and driver, the rod's body
+/// section as the scene's `[body]`, and the shorthand's quantities as named probes
+/// ([`super::monolithic::QUANTITIES`]). `rb` is the scene's reduced rod (its interface
+/// masters give the rod length, as in [`slider_crank`]); `None` for a scene without a
+/// mechanism.
+pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScene>, MechanismError> {
+    let Some(spec) = &scene.mechanism else { return Ok(None) };
+    let MechanismSpec::SliderCrank { crank_length: r, crank_speed: omega, offset: e, slider_mass, crank_mass } = *spec;
+    let bad = |m: String| Err(MechanismError::Invalid(format!("slider-crank: {m}")));
+    if rb.interfaces.len() < 2 {
+        return bad(format!("the rod needs 2 interfaces (crank pin, slider), it has {}", rb.interfaces.len()));
+    }
+    let (x0, x1) = (Vector3::from(rb.interfaces[0].position), Vector3::from(rb.interfaces[1].position));
+    let l = (x1 - x0).norm();
+    let disc = l * l - e * e - r * r;
+    if !(disc > 0.0) || l - r < e {
+        return bad(format!(
+            "rod length {l} m cannot reach the rail (needs L > r + e = {} m for a full revolution)",
+            r + e
+        ));
+    }
+    let x_s = disc.sqrt();
+    let pin = Vector3::new(0.0, 0.0, r);
+    let u0 = (Vector3::new(x_s, -e, 0.0) - pin).normalize();
+    let y0 = Vector3::z().cross(&u0).normalize();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+        u0,
+        y0,
+        u0.cross(&y0),
+    ])));
+    let orientation = rot.axis_angle().map(|(axis, angle)| Orientation { axis: (*axis).into(), angle });
+    let rod_mass = rb.invariants.mass;
+    let slider_mass = slider_mass.unwrap_or(0.5 * rod_mass);
+    let ic = crank_mass * r * r / 12.0;
+    let is = slider_mass * 0.02 * 0.02 / 6.0;
+    let diag = |d: [f64; 3]| [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]];
+    let marker = |name: &str, p: [f64; 3]| MarkerItem { name: name.into(), position: p };
+    let rigid = |name: &str, mass: f64, com: [f64; 3], inertia, markers, position| BodyItem {
+        name: name.into(),
+        kind: BodyKindName::Rigid,
+        mass: Some(mass),
+        center_of_mass: com,
+        inertia: Some(inertia),
+        markers,
+        position,
+        orientation: None,
+        velocity: [0.0; 3],
+        angular_velocity: [0.0; 3],
+        mesh: None,
+        material: None,
+        interfaces: Vec::new(),
+        patches: Vec::new(),
+        frame: None,
+        reduction: None,
+        effects: None,
+        body_file: None,
+    };
+    let mut crank = rigid(
+        "crank",
+        crank_mass,
+        [0.0, 0.0, 0.5 * r],
+        diag([ic, ic, 1e-3 * ic]),
+        vec![marker("axis", [0.0; 3]), marker("pin", [0.0, 0.0, r])],
+        [0.0; 3],
+    );
+    crank.angular_velocity = [omega, 0.0, 0.0];
+    let b = &scene.body;
+    let rod = BodyItem {
+        kind: BodyKindName::Flexible,
+        mass: None,
+        inertia: None,
+        markers: Vec::new(),
+        position: (pin - rot * x0).into(),
+        orientation,
+        mesh: Some(b.mesh.clone()),
+        material: Some(b.material),
+        interfaces: b.interfaces.clone(),
+        patches: b.patches.clone(),
+        frame: Some(b.frame),
+        reduction: Some(scene.reduction.clone()),
+        effects: Some(scene.effects),
+        ..rigid("rod", 0.0, [0.0; 3], diag([0.0; 3]), Vec::new(), [0.0; 3])
+    };
+    let slider = rigid("slider", slider_mass, [0.0; 3], diag([is; 3]), vec![marker("pin", [0.0; 3])], [x_s, -e, 0.0]);
+    let (end0, end1) = (&rb.interfaces[0].name, &rb.interfaces[1].name);
+    let joint = |name: &str, kind, a: &str, b: &str, axis: Option<&str>| JointItem {
+        name: name.into(),
+        kind,
+        a: a.into(),
+        b: b.into(),
+        axis: axis.map(|x| AxisRef::Named(x.into())),
+        axis_a: None,
+        axis_b: None,
+    };
+    let mut wrist = joint("wrist", JointKindName::Universal, &format!("rod.{end1}"), "slider.pin", None);
+    wrist.axis_a = Some(AxisRef::Vector(y0.into()));
+    wrist.axis_b = Some(AxisRef::Named("z".into()));
+    let probe = |name: &str, kind| ProbeItem {
+        name: name.into(),
+        kind,
+        marker: None,
+        from: None,
+        to: None,
+        axis: None,
+        reference: None,
+        component: None,
+        driver: None,
+        body: None,
+        point: None,
+        region: None,
+    };
+    let rod_probe = |name: &str, kind| ProbeItem { body: Some("rod".into()), ..probe(name, kind) };
+    // The reduced body's mid-span node, its round-off off the axis (1e-20 m) set to zero.
+    let point = rb.probe.position.map(|x| if x.abs() < 1e-12 * l { 0.0 } else { x });
+    let midspan = |name: &str, c| ProbeItem {
+        point: Some(point),
+        component: Some(c),
+        ..rod_probe(name, ProbeKindName::ChordDeflection)
+    };
+    let probes = vec![
+        ProbeItem { driver: Some("motor".into()), ..probe(QUANTITIES[1], ProbeKindName::DriverAngle) },
+        ProbeItem {
+            marker: Some("slider.pin".into()),
+            component: Some(Component::X),
+            ..probe(QUANTITIES[2], ProbeKindName::Position)
+        },
+        midspan(QUANTITIES[3], Component::Y),
+        midspan(QUANTITIES[4], Component::Z),
+        rod_probe(QUANTITIES[5], ProbeKindName::Elongation),
+        rod_probe(QUANTITIES[6], ProbeKindName::TemperatureMax),
+        rod_probe(QUANTITIES[7], ProbeKindName::TemperatureMean),
+    ];
+    let mut ground = GroundSpec::default();
+    ground.points.insert("rail".into(), [0.0, -e, 0.0]);
+    Ok(Some(SystemScene {
+        format: SYSTEM_FORMAT,
+        name: scene.name.clone(),
+        ground,
+        bodies: vec![crank, rod, slider],
+        joints: vec![
+            joint("crank_bearing", JointKindName::Revolute, "ground.origin", "crank.axis", Some("x")),
+            joint("crank_pin", JointKindName::Spherical, "crank.pin", &format!("rod.{end0}"), None),
+            wrist,
+            joint("rail", JointKindName::Prismatic, "ground.rail", "slider.pin", Some("x")),
+        ],
+        drivers: vec![DriverItem {
+            name: "motor".into(),
+            joint: "crank_bearing".into(),
+            kind: DriverKindName::Rotation,
+            speed: omega,
+        }],
+        probes,
+        loads: if rb.effects.gravity { scene.loads.clone() } else { Default::default() },
+        solver: scene.solver.clone(),
+        output: scene.output.clone(),
+    }))
 }

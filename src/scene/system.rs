@@ -264,7 +264,7 @@ pub struct ProbeItem {
     /// One component (`x`, `y` or `z`) of a vector probe; all three columns when absent.
     #[serde(default)]
     pub component: Option<Component>,
-    /// The driver of `driver_torque` and `driver_power`.
+    /// The driver of `driver_angle`, `driver_torque` and `driver_power`.
     #[serde(default)]
     pub driver: Option<String>,
     /// The body of `kinetic_energy` (every body when absent) and of the flexible-body probes.
@@ -301,6 +301,8 @@ pub enum ProbeKindName {
     DirectionAngle,
     /// Distance between markers `from` and `to`, m.
     Distance,
+    /// The angle a rotation driver prescribes (rad, from its value at t = 0).
+    DriverAngle,
     /// Torque a rotation driver applies about its axis, N m.
     DriverTorque,
     /// Power a driver puts into the system, W.
@@ -762,7 +764,7 @@ impl super::validate::Checker {
                 }
                 if p.kind == K::DirectionAngle { &["from", "to", "axis", "reference"] } else { &["from", "to"] }
             }
-            K::DriverTorque | K::DriverPower => {
+            K::DriverAngle | K::DriverTorque | K::DriverPower => {
                 if let Some(d) = need(self, "driver", &p.driver) {
                     if !s.drivers.iter().any(|x| x.name == d) {
                         let names = s.drivers.iter().map(|x| x.name.clone());
@@ -883,6 +885,7 @@ pub fn kind_name(k: ProbeKindName) -> &'static str {
         ProbeKindName::Velocity => "velocity",
         ProbeKindName::DirectionAngle => "direction_angle",
         ProbeKindName::Distance => "distance",
+        ProbeKindName::DriverAngle => "driver_angle",
         ProbeKindName::DriverTorque => "driver_torque",
         ProbeKindName::DriverPower => "driver_power",
         ProbeKindName::KineticEnergy => "kinetic_energy",
