@@ -66,11 +66,12 @@ fn default_scene_writes_history_vtk_plots_contours_and_summary() {
     let grid = thermoflex::output::vtk::read_vtu(&out.join(&frames.last().unwrap().file)).unwrap();
     assert_eq!(grid.points.len(), 1905);
     assert!(grid.field("temperature").is_some() && grid.field("displacement").is_some());
+    // One plot per probe, and the rod's temperature contours.
     for png in [
         "slider_position.png",
-        "rod_deflection.png",
+        "rod_midspan_deflection_y.png",
         "rod_elongation.png",
-        "rod_temperatures.png",
+        "rod_T_max.png",
         "rod_temperature.png",
     ] {
         let bytes = std::fs::read(out.join(png)).unwrap_or_else(|_| panic!("{png} written"));
@@ -143,4 +144,37 @@ fn general_scene_writes_probe_history_plots_and_summary() {
     let bad = simulate(&[scene.to_str().unwrap(), "--step=-1"], &temp("four-bar-bad"));
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--step"), "{}", String::from_utf8_lossy(&bad.stderr));
+}
+
+#[test]
+fn general_scene_with_flexible_bodies_writes_their_pictures_and_reuses_them() {
+    let out = temp("four-bar-heated");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/four_bar_heated.toml");
+    let args = [scene.to_str().unwrap(), "--end-time", "0.05"];
+    let first = simulate(&args, &out);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let said = String::from_utf8_lossy(&first.stdout);
+    assert!(said.contains("coupler") && said.contains("reduced in"), "{said}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let kinds: Vec<(&str, &str)> = summary["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| (b["name"].as_str().unwrap(), b["kind"].as_str().unwrap()))
+        .collect();
+    assert_eq!(kinds, vec![("crank", "rigid"), ("coupler", "flexible"), ("rocker", "flexible")]);
+    assert_eq!(summary["bodies"][1]["coordinates"]["p_f"], 12);
+    for body in ["coupler", "rocker"] {
+        let frames = thermoflex::output::vtk::read_pvd(&out.join(format!("{body}.pvd"))).unwrap();
+        let grid = thermoflex::output::vtk::read_vtu(&out.join(&frames.last().unwrap().file)).unwrap();
+        assert!(grid.field("temperature").is_some(), "{body}");
+    }
+    assert!(out.join("coupler_temperature.png").is_file(), "the heated coupler's contours");
+    assert!(!out.join("rocker_temperature.png").exists(), "the rocker is not heated");
+    // The second run loads both bodies from the cache in the output folder.
+    let second = simulate(&args, &out);
+    assert!(second.status.success());
+    let said = String::from_utf8_lossy(&second.stdout);
+    assert_eq!(said.matches("unchanged, loaded").count(), 2, "{said}");
 }

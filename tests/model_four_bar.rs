@@ -168,3 +168,82 @@ fn bad_references_name_the_key_and_the_valid_names() {
         assert!(e.contains(x), "a rigid body's keys on a flexible body: `{x}` in\n{e}");
     }
 }
+
+/// Joint reactions against Newton–Euler: the forces the joints apply to the coupler sum to
+/// its mass times the acceleration of its centre (Newton), and the torques about the rocker's
+/// pivot of the forces on the rocker sum to its inertia about the pivot times its angular
+/// acceleration (Euler). The accelerations come from the recorded motion by central
+/// differences, O(h²).
+#[test]
+fn joint_reactions_obey_newton_euler() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE)).unwrap();
+    let text = text
+        .replace(
+            "markers = [{ name = \"a\", position = [0.0, 0.0, 0.0] }, { name = \"b\", position = [0.35, 0.0, 0.0] }]",
+            "markers = [{ name = \"a\", position = [0.0, 0.0, 0.0] }, { name = \"b\", position = [0.35, 0.0, 0.0] }, \
+             { name = \"mid\", position = [0.175, 0.0, 0.0] }]",
+        )
+        .replace(
+            "[solver]",
+            "[[probes]]\nname = \"coupler_mid_v\"\nkind = \"velocity\"\nmarker = \"coupler.mid\"\n\n\
+[[probes]]\nname = \"pin_a\"\nkind = \"joint_force\"\njoint = \"crank_coupler\"\n\n\
+[[probes]]\nname = \"pin_b\"\nkind = \"joint_force\"\njoint = \"coupler_rocker\"\n\n\
+[[probes]]\nname = \"pin_b_torque\"\nkind = \"joint_torque\"\njoint = \"coupler_rocker\"\ncomponent = \"z\"\n\n\
+[[probes]]\nname = \"pivot\"\nkind = \"joint_force\"\njoint = \"rocker_pivot\"\n\n\
+[[probes]]\nname = \"pivot_torque\"\nkind = \"joint_torque\"\njoint = \"rocker_pivot\"\ncomponent = \"z\"\n\n[solver]",
+        );
+    let s = match any_from_toml_str(&text, "four_bar_reactions.toml").unwrap_or_else(|e| panic!("{e}")) {
+        SceneFile::System(s) => s,
+        SceneFile::Single(_) => unreachable!(),
+    };
+    // The multipliers are converged only as far as Newton's test on the position increment
+    // takes them: at the default tolerances the reactions carry up to 2e-3 of their scale of
+    // Newton error (measured), so the check tightens the tolerances to see the integrator's.
+    let mut s = s;
+    s.solver.newton_rtol = Some(1e-13);
+    s.solver.newton_atol = Some(1e-15);
+    let (newton, euler) = newton_euler_defects(&s);
+    let mut fine = s.clone();
+    fine.solver.step = 5e-4;
+    let (newton2, euler2) = newton_euler_defects(&fine);
+    println!(
+        "four-bar reactions vs Newton-Euler (relative): {newton:.2e}, {euler:.2e} at h = 1e-3; {newton2:.2e}, {euler2:.2e} at h = 5e-4"
+    );
+    // Measured 8.0e-5 and 1.2e-4 at h = 1e-3, 5x less at half the step: O(h²).
+    assert!(newton < 3e-4 && euler < 3e-4, "Newton {newton}, Euler {euler} of their scales");
+    assert!(newton2 < 0.4 * newton && euler2 < 0.4 * euler, "the defects fall with h²: {newton2}, {euler2}");
+}
+
+fn newton_euler_defects(s: &SystemScene) -> (f64, f64) {
+    let rec = run(&build_system(s, &[]).unwrap());
+    let col = |n: &str| rec.column(n).unwrap_or_else(|| panic!("column {n}"));
+    let t = col("time");
+    let h = t[1] - t[0];
+    let (m_c, i_o) = (0.35, 2.25e-3 + 0.30 * 0.15 * 0.15);
+    let (mut newton, mut euler, mut f_scale, mut t_scale): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
+    let rocker = col("rocker_angle");
+    let (pin_x, pin_y) = (col("coupler_rocker_pin.x"), col("coupler_rocker_pin.y"));
+    // After the integrator's start-up transient: generalized-α's multipliers carry an O(h)
+    // error at the first steps that its numerical damping removes.
+    let start = t.iter().position(|&x| x >= 0.05).unwrap_or(1).max(1);
+    for k in start..t.len() - 1 {
+        for (c, axis) in ["x", "y"].iter().enumerate() {
+            let v = col(&format!("coupler_mid_v.{axis}"));
+            let a = (v[k + 1] - v[k - 1]) / (2.0 * h);
+            // On the coupler: the crank pin's reaction (coupler is its side b) and minus the
+            // rocker pin's (the rocker is that joint's side b).
+            let f = col(&format!("pin_a.{axis}"))[k] - col(&format!("pin_b.{axis}"))[k];
+            newton = newton.max((f - m_c * a).abs());
+            f_scale = f_scale.max((m_c * a).abs());
+            let _ = c;
+        }
+        let alpha = (rocker[k + 1] - 2.0 * rocker[k] + rocker[k - 1]) / (h * h);
+        // Torques about the pivot O4 = (0.40, 0, 0): the pivot's own (about the pivot marker),
+        // and the pin's force at the pin plus its torque.
+        let (fx, fy) = (col("pin_b.x")[k], col("pin_b.y")[k]);
+        let moment = col("pivot_torque")[k] + col("pin_b_torque")[k] + (pin_x[k] - 0.40) * fy - pin_y[k] * fx;
+        euler = euler.max((moment - i_o * alpha).abs());
+        t_scale = t_scale.max((i_o * alpha).abs());
+    }
+    (newton / f_scale, euler / t_scale)
+}

@@ -53,7 +53,9 @@ fn hand_written_general_slider_crank_is_the_expansion() {
     let SceneFile::System(hand) = load_any(&path).unwrap_or_else(|e| panic!("{e}")).0 else {
         panic!("a general scene")
     };
-    let expanded = general_form(&default_scene(), default_body()).unwrap().unwrap();
+    let mut expanded = general_form(&default_scene(), default_body()).unwrap().unwrap();
+    // Its own name (a scene's name is its file's stem), the rest value for value.
+    expanded.name = "slider_crank_general".into();
     assert_eq!(hand, expanded, "scenes/slider_crank_general.toml is the default scene's general form");
     // And so its run is the shorthand's: the same model, step for step.
     let mut rod = default_body().clone();

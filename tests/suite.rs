@@ -43,6 +43,7 @@ mod mech_rod_rigid;
 mod mech_rod_static_thermal;
 mod mech_slider_crank;
 mod model_flexible;
+mod model_forces;
 mod model_four_bar;
 mod model_shorthand;
 mod output_csv_vtk;

@@ -9,9 +9,11 @@
 //! v: q ∘ exp(δ) means R + δ_R, θ ⊗ exp(δ_ω) (body-axis rotation vector), p_f + δ_p.
 //! See docs/theory.md, "Mechanism and integrator".
 
+mod forces;
 mod joints;
 mod thermal;
 
+pub use forces::{Force, LoadLaw};
 pub use joints::{AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, RotationalDriver};
 pub use thermal::FirstOrder;
 
@@ -86,6 +88,8 @@ struct ThermalEntry {
 pub struct Workspace {
     bodies: Vec<crate::body::Workspace>,
     markers: Vec<Marker>,
+    /// Two marker buffers per force element (side a, side b).
+    force_markers: Vec<Marker>,
 }
 
 /// Mass matrix and generalized forces of the whole mechanism.
@@ -102,6 +106,7 @@ pub struct Mechanism {
     bodies: Vec<BodyEntry>,
     joints: Vec<Joint>,
     drivers: Vec<RotationalDriver>,
+    forces: Vec<Force>,
     /// Gravitational acceleration, global, m/s².
     pub gravity: Vector3<f64>,
     n_vel: usize,
@@ -116,6 +121,7 @@ impl Mechanism {
             bodies: Vec::new(),
             joints: Vec::new(),
             drivers: Vec::new(),
+            forces: Vec::new(),
             gravity,
             n_vel: 0,
             n_thermal: 0,
@@ -253,6 +259,68 @@ impl Mechanism {
         self.drivers.push(driver);
         self.n_constraints += 1;
         Ok(self.drivers.len() - 1)
+    }
+
+    /// Add a force element; returns its index.
+    pub fn add_force(&mut self, force: Force) -> Result<usize, MechanismError> {
+        let what = format!("force {}", self.forces.len());
+        let (a, b) = force.sides();
+        self.check_attach(&a, &what)?;
+        self.check_attach(&b, &what)?;
+        if let Force::SpringDamper { stiffness, damping, free_length, a, b } = &force {
+            if matches!((a, b), (Attach::Ground(_), Attach::Ground(_))) {
+                return Err(MechanismError::Invalid(format!("{what}: both ends on the ground")));
+            }
+            if !(stiffness.is_finite() && damping.is_finite() && free_length.is_finite() && *free_length >= 0.0) {
+                return Err(MechanismError::Invalid(format!(
+                    "{what}: stiffness {stiffness}, damping {damping} and free length {free_length} must be finite, the \
+                     free length non-negative"
+                )));
+            }
+        }
+        self.forces.push(force);
+        Ok(self.forces.len() - 1)
+    }
+
+    /// The force elements, in order.
+    pub fn forces(&self) -> &[Force] {
+        &self.forces
+    }
+
+    /// The marker kinematics of force element `k`'s two sides at a configuration (a ground
+    /// side gives an empty marker).
+    pub fn force_markers(&self, k: usize, poses: &[Pose], v: &DVector<f64>, p_t: &[Vec<f64>]) -> (Marker, Marker) {
+        let (a, b) = self.forces[k].sides();
+        let get = |s: &Attach| match s {
+            Attach::Marker { body, marker } => {
+                self.bodies[*body].body.marker(*marker, &self.config(*body, poses, v, p_t))
+            }
+            Attach::Ground(_) => Marker::zeros(0),
+        };
+        (get(&a), get(&b))
+    }
+
+    /// Add the force elements' generalized forces at time t to `h` (n_vel).
+    pub fn add_applied_forces(
+        &self,
+        t: f64,
+        poses: &[Pose],
+        v: &DVector<f64>,
+        p_t: &[Vec<f64>],
+        ws: &mut Workspace,
+        h: &mut DVector<f64>,
+    ) {
+        let offset = |b: usize| self.bodies[b].vel_offset;
+        for (k, f) in self.forces.iter().enumerate() {
+            let (a, b) = f.sides();
+            let (ma, rest) = ws.force_markers[2 * k..].split_at_mut(1);
+            for (side, m) in [(&a, &mut ma[0]), (&b, &mut rest[0])] {
+                if let Attach::Marker { body, marker } = side {
+                    self.bodies[*body].body.marker_into(*marker, &self.config(*body, poses, v, p_t), m);
+                }
+            }
+            f.add_to(t, &ws.force_markers[2 * k], &ws.force_markers[2 * k + 1], &offset, h);
+        }
     }
 
     /// Number of bodies (the ground excluded).
@@ -453,7 +521,13 @@ impl Mechanism {
         for d in &self.drivers {
             markers.push(Marker::zeros(self.bodies[d.body].body.n_vel()));
         }
-        Workspace { bodies: self.bodies.iter().map(|e| e.body.workspace()).collect(), markers }
+        let mut force_markers = Vec::new();
+        for f in &self.forces {
+            let (a, b) = f.sides();
+            force_markers.push(marker(&a));
+            force_markers.push(marker(&b));
+        }
+        Workspace { bodies: self.bodies.iter().map(|e| e.body.workspace()).collect(), markers, force_markers }
     }
 
     /// Mass matrix and generalized forces.
@@ -642,7 +716,8 @@ impl Mechanism {
         v: &DVector<f64>,
         p_t: &[Vec<f64>],
     ) -> Result<(DVector<f64>, DVector<f64>), MechanismError> {
-        let dynamics = self.dynamics(poses, v, p_t);
+        let mut dynamics = self.dynamics(poses, v, p_t);
+        self.add_applied_forces(t, poses, v, p_t, &mut self.workspace(), &mut dynamics.forces);
         let ev = self.constraints(t, poses, v, p_t);
         Self::kkt_solve(&dynamics.mass, &ev.jac, &dynamics.forces, &ev.gamma).ok_or_else(|| {
             MechanismError::Invalid(format!(

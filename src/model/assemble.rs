@@ -10,12 +10,13 @@
 
 use super::monolithic::ScheduledThermal;
 use super::probe::Statistic;
-use super::{BodyEntry, BodyKind, DriverInfo, Model, Point, Probe, ProbeKind, RunSettings};
+use super::{BodyEntry, BodyKind, DriverInfo, Model, Point, Probe, ProbeKind, Reaction, RunSettings};
 use crate::body::{Body, FlexibleBody, FramedMarkers, RigidBody};
-use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
+use crate::mechanism::{AngleLaw, Attach, Force, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
 use crate::reduction::ReducedBody;
 use crate::scene::{
-    AxisRef, BodyKindName, Component, JointKindName, ProbeItem, ProbeKindName, SystemScene, split_marker_ref,
+    AxisRef, BodyKindName, Component, ForceItem, ForceKindName, JointKindName, LoadAxes, ProbeItem, ProbeKindName,
+    Signal, SystemScene, split_marker_ref,
 };
 use nalgebra::{DVector, Matrix3, Unit, UnitQuaternion, Vector3};
 
@@ -136,6 +137,10 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
     // Per joint: its global frame at t = 0 and the (body, marker) of its body side.
     type JointFrame = (Matrix3<f64>, Option<(usize, usize)>);
     let mut joint_frames: Vec<JointFrame> = Vec::new();
+    // Per joint: its constraint rows and the (body, marker) its reaction is read on (side b,
+    // or side a when b is the ground).
+    let mut reactions: Vec<Option<Reaction>> = Vec::new();
+    let mut row = 0;
     for (i, j) in s.joints.iter().enumerate() {
         let key = format!("joints[{i}] `{}`", j.name);
         let axis = axis_of(&key, &j.axis)?;
@@ -173,6 +178,9 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
         };
         let (a, on_a) = attach(&format!("{key}.a"), &j.a)?;
         let (b, on_b) = attach(&format!("{key}.b"), &j.b)?;
+        let rows = row..row + kind.n_equations();
+        row = rows.end;
+        reactions.push(on_b.or(on_a).map(|(body, marker)| Reaction { rows, body, marker }));
         joints.push((kind, a, b));
         joint_frames.push((frame, on_a.or(on_b)));
     }
@@ -210,6 +218,9 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
     for (kind, a, b) in joints {
         mechanism.add_joint(kind, a, b)?;
     }
+    for (i, f) in s.forces.iter().enumerate() {
+        mechanism.add_force(force(s, reduced, &placement, i, f)?)?;
+    }
     let joint_rows: usize = mechanism.n_constraints();
     let mut drivers = Vec::new();
     for (i, d) in s.drivers.iter().enumerate() {
@@ -237,7 +248,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
     }
     mechanism.make_consistent(1e-12 * extent)?;
 
-    let cx = Resolve { s, drivers: &drivers, flexible: &flexible };
+    let cx = Resolve { s, drivers: &drivers, flexible: &flexible, reactions: &reactions };
     let probes = s
         .probes
         .iter()
@@ -277,6 +288,76 @@ struct Resolve<'a> {
     s: &'a SystemScene,
     drivers: &'a [DriverInfo],
     flexible: &'a [(usize, FlexibleBody)],
+    reactions: &'a [Option<Reaction>],
+}
+
+/// A marker reference of a force element as an attachment, with its global position at
+/// t = 0 (from the scene's placements).
+fn attachment(
+    s: &SystemScene,
+    reduced: &[ReducedBody],
+    placement: &[UnitQuaternion<f64>],
+    key: &str,
+    r: &str,
+) -> Result<(Attach, Vector3<f64>), ModelError> {
+    let bad = |m: String| ModelError::Invalid(format!("{key}: {m}"));
+    let (body, marker) = split_marker_ref(r).ok_or_else(|| bad("expected `body.marker`".into()))?;
+    if body == "ground" {
+        let p = Vector3::from(s.ground_point(marker).ok_or_else(|| bad(format!("no ground point `{marker}`")))?);
+        return Ok((Attach::Ground(Frame::at(p)), p));
+    }
+    let b = s.bodies.iter().position(|x| x.name == body).ok_or_else(|| bad(format!("no body `{body}`")))?;
+    let item = &s.bodies[b];
+    let m = item.marker_index(marker).ok_or_else(|| bad(format!("body `{body}` has no marker `{marker}`")))?;
+    let local = match item.kind {
+        BodyKindName::Rigid => Vector3::from(item.markers[m].position),
+        BodyKindName::Flexible => {
+            let rb = reduced.iter().find(|x| x.name == item.name).ok_or_else(|| bad("no reduced body".into()))?;
+            Vector3::from(rb.interfaces[m].position)
+        }
+    };
+    Ok((Attach::Marker { body: b, marker: m }, Vector3::from(item.position) + placement[b] * local))
+}
+
+/// A force element of the scene.
+fn force(
+    s: &SystemScene,
+    reduced: &[ReducedBody],
+    placement: &[UnitQuaternion<f64>],
+    i: usize,
+    f: &ForceItem,
+) -> Result<Force, ModelError> {
+    let key = format!("forces[{i}] `{}`", f.name);
+    let missing = |what: &str| ModelError::Invalid(format!("{key}: `{what}` is missing"));
+    Ok(match f.kind {
+        ForceKindName::SpringDamper => {
+            let (a, pa) = attachment(s, reduced, placement, &key, f.a.as_deref().ok_or_else(|| missing("a"))?)?;
+            let (b, pb) = attachment(s, reduced, placement, &key, f.b.as_deref().ok_or_else(|| missing("b"))?)?;
+            Force::SpringDamper {
+                a,
+                b,
+                stiffness: f.stiffness,
+                damping: f.damping,
+                free_length: f.free_length.unwrap_or((pb - pa).norm()),
+            }
+        }
+        ForceKindName::Load => {
+            let (Attach::Marker { body, marker }, _) =
+                attachment(s, reduced, placement, &key, f.marker.as_deref().ok_or_else(|| missing("marker"))?)?
+            else {
+                return Err(ModelError::Invalid(format!("{key}: a load acts on a body's marker")));
+            };
+            let zero = || [Signal::Constant(0.0), Signal::Constant(0.0), Signal::Constant(0.0)];
+            let (fs, ts) = (f.force.clone().unwrap_or_else(zero), f.torque.clone().unwrap_or_else(zero));
+            let at = |v: &[Signal; 3], t: f64| Vector3::new(v[0].at(t), v[1].at(t), v[2].at(t));
+            Force::Load {
+                body,
+                marker,
+                law: Box::new(move |t| (at(&fs, t), at(&ts, t))),
+                marker_axes: f.axes == LoadAxes::Marker,
+            }
+        }
+    })
 }
 
 /// A probe of the scene resolved to model indices.
@@ -400,6 +481,25 @@ fn probe(cx: &Resolve, i: usize, p: &ProbeItem) -> Result<ProbeKind, ModelError>
                 _ => Statistic::Mean,
             };
             ProbeKind::TemperatureRange { flexible, nodes, statistic }
+        }
+        ProbeKindName::SpringTension | ProbeKindName::SpringEnergy => {
+            let name = p.force.as_deref().ok_or_else(|| bad("a force is missing"))?;
+            let force = s.forces.iter().position(|x| x.name == name).ok_or_else(|| bad("no such force"))?;
+            if p.kind == ProbeKindName::SpringTension {
+                ProbeKind::SpringTension { force }
+            } else {
+                ProbeKind::SpringEnergy { force }
+            }
+        }
+        ProbeKindName::JointForce | ProbeKindName::JointTorque => {
+            let name = p.joint.as_deref().ok_or_else(|| bad("a joint is missing"))?;
+            let j = s.joints.iter().position(|x| x.name == name).ok_or_else(|| bad("no such joint"))?;
+            let reaction = cx.reactions[j].clone().ok_or_else(|| bad("the joint has no body side"))?;
+            if p.kind == ProbeKindName::JointForce {
+                ProbeKind::JointForce { reaction, component }
+            } else {
+                ProbeKind::JointTorque { reaction, component }
+            }
         }
         ProbeKindName::StrainEnergy => ProbeKind::StrainEnergy { flexible: flexible()?.0 },
         ProbeKindName::ThermalEnergy => ProbeKind::ThermalEnergy { flexible: flexible()?.0 },

@@ -51,6 +51,44 @@ pub enum ProbeKind {
     StrainEnergy { flexible: usize },
     /// Heat stored above T_ref, m c (T_mean − T_ref), J.
     ThermalEnergy { flexible: usize },
+    /// Tension of spring-damper `force` (index into the mechanism's forces), N.
+    SpringTension { force: usize },
+    /// Energy in its spring, J.
+    SpringEnergy { force: usize },
+    /// Force joint `rows` (its constraint rows) apply to body `body`, global, N.
+    JointForce { reaction: Reaction, component: Option<usize> },
+    /// Their torque about marker `marker` of that body, global, N m.
+    JointTorque { reaction: Reaction, component: Option<usize> },
+}
+
+/// Where a joint's reaction is read: its constraint rows, the body it acts on and that
+/// body's marker of the joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reaction {
+    pub rows: std::ops::Range<usize>,
+    pub body: usize,
+    pub marker: usize,
+}
+
+impl Reaction {
+    /// (force, torque about the marker), global, that the joint's constraint forces apply
+    /// to the body: the body's generalized constraint force −J_bᵀ λ has the resultant force
+    /// in its Ṙ rows and the body-axis moment about the frame origin R in its ω̄ rows.
+    fn wrench(&self, s: &GeneralizedAlpha) -> (Vector3<f64>, Vector3<f64>) {
+        let mech = s.mechanism();
+        let ev = mech.constraints(s.time(), s.poses(), s.velocities(), s.thermal_outputs());
+        let cols = mech.vel_range(self.body);
+        let lambda = s.multipliers();
+        let mut g = [0.0; 6];
+        for (k, gk) in g.iter_mut().enumerate() {
+            *gk = -self.rows.clone().map(|r| ev.jac[(r, cols.start + k)] * lambda[r]).sum::<f64>();
+        }
+        let c = s.config(self.body);
+        let f = Vector3::new(g[0], g[1], g[2]);
+        let about_origin = c.rot * Vector3::new(g[3], g[4], g[5]);
+        let p = mech.body(self.body).marker(self.marker, &c).position;
+        (f, about_origin - (p - c.r).cross(&f))
+    }
 }
 
 /// Which statistic of a set of nodal temperatures.
@@ -75,7 +113,9 @@ impl Probe {
         match self.kind {
             ProbeKind::Position { component: None, .. }
             | ProbeKind::Velocity { component: None, .. }
-            | ProbeKind::ChordDeflection { component: None, .. } => {
+            | ProbeKind::ChordDeflection { component: None, .. }
+            | ProbeKind::JointForce { component: None, .. }
+            | ProbeKind::JointTorque { component: None, .. } => {
                 ["x", "y", "z"].iter().map(|c| format!("{}.{c}", self.name)).collect()
             }
             _ => vec![self.name.clone()],
@@ -93,7 +133,12 @@ impl Probe {
             ProbeKind::DirectionAngle { .. } | ProbeKind::DriverAngle { .. } => "rad",
             ProbeKind::DriverTorque { .. } => "N m",
             ProbeKind::DriverPower { .. } => "W",
-            ProbeKind::KineticEnergy { .. } | ProbeKind::StrainEnergy { .. } | ProbeKind::ThermalEnergy { .. } => "J",
+            ProbeKind::KineticEnergy { .. }
+            | ProbeKind::StrainEnergy { .. }
+            | ProbeKind::ThermalEnergy { .. }
+            | ProbeKind::SpringEnergy { .. } => "J",
+            ProbeKind::SpringTension { .. } | ProbeKind::JointForce { .. } => "N",
+            ProbeKind::JointTorque { .. } => "N m",
             ProbeKind::ConstraintResidual => "m or rad",
             ProbeKind::EulerNormError => "1",
             ProbeKind::Temperature { .. } | ProbeKind::TemperatureRange { .. } => "K",
@@ -229,6 +274,13 @@ impl Sampler {
                     let (i, body) = &cx.flexible[*flexible];
                     row.push(body.thermal_energy(s.config(*i).p_t));
                 }
+                ProbeKind::SpringTension { force } | ProbeKind::SpringEnergy { force } => {
+                    let (ma, mb) = mech.force_markers(*force, s.poses(), s.velocities(), s.thermal_outputs());
+                    let (f, e) = mech.forces()[*force].tension(&ma, &mb).unwrap_or((f64::NAN, f64::NAN));
+                    row.push(if matches!(probe.kind, ProbeKind::SpringTension { .. }) { f } else { e });
+                }
+                ProbeKind::JointForce { reaction, component } => push3(row, reaction.wrench(s).0, *component),
+                ProbeKind::JointTorque { reaction, component } => push3(row, reaction.wrench(s).1, *component),
             }
         }
     }

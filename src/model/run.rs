@@ -93,6 +93,22 @@ impl Recorder {
     }
 }
 
+/// An observer that may be absent (`None` observes nothing).
+impl<O: Observer> Observer for Option<O> {
+    fn on_start(&mut self, model: &Model, columns: &[String], units: &[&str]) -> Result<(), String> {
+        self.as_mut().map_or(Ok(()), |o| o.on_start(model, columns, units))
+    }
+    fn on_step(&mut self, model: &Model, solver: &GeneralizedAlpha, step: usize) -> Result<Flow, String> {
+        self.as_mut().map_or(Ok(Flow::Continue), |o| o.on_step(model, solver, step))
+    }
+    fn on_sample(&mut self, row: &[f64]) -> Result<Flow, String> {
+        self.as_mut().map_or(Ok(Flow::Continue), |o| o.on_sample(row))
+    }
+    fn on_finish(&mut self, model: &Model, report: &RunReport) -> Result<(), String> {
+        self.as_mut().map_or(Ok(()), |o| o.on_finish(model, report))
+    }
+}
+
 impl Observer for Recorder {
     fn on_start(&mut self, _: &Model, columns: &[String], _: &[&str]) -> Result<(), String> {
         self.columns = columns.to_vec();

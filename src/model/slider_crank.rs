@@ -17,7 +17,8 @@ use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismE
 use crate::reduction::ReducedBody;
 use crate::scene::{
     AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, GroundSpec, JointItem, JointKindName,
-    MarkerItem, MechanismSpec, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, Scene, SystemScene,
+    MarkerItem, MechanismSpec, Orientation, OutputSettings, Plane, ProbeItem, ProbeKindName, SYSTEM_FORMAT, Scene,
+    SystemScene,
 };
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
@@ -246,6 +247,8 @@ pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScen
         body: None,
         point: None,
         region: None,
+        force: None,
+        joint: None,
     };
     let rod_probe = |name: &str, kind| ProbeItem { body: Some("rod".into()), ..probe(name, kind) };
     // The reduced body's mid-span node, its round-off off the axis (1e-20 m) set to zero.
@@ -287,9 +290,14 @@ pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScen
             kind: DriverKindName::Rotation,
             speed: omega,
         }],
+        forces: Vec::new(),
         probes,
         loads: if rb.effects.gravity { scene.loads.clone() } else { Default::default() },
         solver: scene.solver.clone(),
-        output: scene.output.clone(),
+        // The shorthand's contours look from −y, as the literature's figures do.
+        output: OutputSettings {
+            contour_plane: scene.output.contour_plane.or(Some(Plane::Xz)),
+            ..scene.output.clone()
+        },
     }))
 }

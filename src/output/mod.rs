@@ -4,14 +4,17 @@
 //! The writers are independent of the physics: they take plain data (column names and rows,
 //! points and cells, `(x, y)` series, node positions and temperatures), so every stage can
 //! use them and tests can check them on small hand-made inputs. [`RunFiles`] is the
-//! observer that writes a model run's history, plots and summary with them.
+//! observer that writes a model run's history, plots and summary with them; [`VtkSeries`]
+//! and [`TemperatureContours`] write the flexible bodies' pictures.
 
+mod body_files;
 pub mod contour;
 pub mod csv;
 pub mod plot;
 mod run_files;
 pub mod vtk;
 
+pub use body_files::{TemperatureContours, VtkSeries};
 pub use contour::{ContourPanel, Projection, temperature_contours};
 pub use csv::{History, HistoryWriter, read_history};
 pub use plot::{PLOT_SIZE, Series, line_plot, loglog_plot, pareto_front};

@@ -94,7 +94,14 @@ impl Observer for RunFiles {
         let h = model.settings.step;
         let summary = json!({
             "scene": model.name,
-            "bodies": model.bodies.iter().map(|b| json!({ "name": b.name, "kind": b.kind.as_str() })).collect::<Vec<_>>(),
+            "bodies": model.bodies.iter().enumerate().map(|(i, b)| {
+                let body = model.mechanism.body(i);
+                let mut entry = json!({ "name": b.name, "kind": b.kind.as_str(), "mass_kg": body.mass() });
+                if let Some((_, f)) = model.flexible.iter().find(|(k, _)| *k == i) {
+                    entry["coordinates"] = json!({ "p_f": body.n_f(), "p_T": f.n_t() });
+                }
+                entry
+            }).collect::<Vec<_>>(),
             "completed": report.completed(),
             "error": report.failure,
             "steps": report.steps,

@@ -20,8 +20,9 @@ pub use load::{
     load_with_dir, system_from_toml_str, to_toml_string, validate, validate_system,
 };
 pub use system::{
-    AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, GroundSpec, JointItem, JointKindName,
-    MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene, body_key, split_marker_ref,
+    AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, ForceItem, ForceKindName, GroundSpec,
+    JointItem, JointKindName, LoadAxes, MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene,
+    body_key, split_marker_ref,
 };
 
 /// A complete scene.
@@ -489,6 +490,19 @@ pub struct OutputSettings {
     /// Write PNG plots.
     #[serde(default = "yes")]
     pub plots: bool,
+    /// The coordinate plane the temperature contours show; unset: the plane normal to the
+    /// global axis along which the heated body spreads least over the panels.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contour_plane: Option<Plane>,
+}
+
+/// A global coordinate plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Plane {
+    Xy,
+    Xz,
+    Yz,
 }
 
 fn default_every() -> usize {
@@ -500,6 +514,12 @@ fn default_vtk_frames() -> usize {
 
 impl Default for OutputSettings {
     fn default() -> Self {
-        OutputSettings { every: default_every(), vtk: true, vtk_frames: default_vtk_frames(), plots: true }
+        OutputSettings {
+            every: default_every(),
+            vtk: true,
+            vtk_frames: default_vtk_frames(),
+            plots: true,
+            contour_plane: None,
+        }
     }
 }

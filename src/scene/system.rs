@@ -7,7 +7,7 @@
 
 use super::{
     BodySpec, BoxRegion, EffectSwitches, FrameSpec, InterfaceSpec, Loads, Material, MeshSource, OutputSettings,
-    PatchSpec, ReductionSettings, Scene, SolverSettings,
+    PatchSpec, ReductionSettings, Scene, Signal, SolverSettings,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -35,6 +35,9 @@ pub struct SystemScene {
     /// Prescribed motions of joints.
     #[serde(default)]
     pub drivers: Vec<DriverItem>,
+    /// Applied force elements: spring-dampers and loads on markers.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub forces: Vec<ForceItem>,
     /// Named output channels: one history column each (vector quantities: one per component).
     #[serde(default)]
     pub probes: Vec<ProbeItem>,
@@ -240,6 +243,58 @@ pub enum DriverKindName {
     Rotation,
 }
 
+/// An applied force element.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceItem {
+    pub name: String,
+    pub kind: ForceKindName,
+    /// The spring-damper's ends (`body.marker` or `ground.point`).
+    #[serde(default)]
+    pub a: Option<String>,
+    #[serde(default)]
+    pub b: Option<String>,
+    /// Spring stiffness k, N/m (≥ 0).
+    #[serde(default)]
+    pub stiffness: f64,
+    /// Damping c, N s/m (≥ 0).
+    #[serde(default)]
+    pub damping: f64,
+    /// Free length L₀, m; default: the ends' distance at t = 0.
+    #[serde(default)]
+    pub free_length: Option<f64>,
+    /// The marker a load acts on.
+    #[serde(default)]
+    pub marker: Option<String>,
+    /// The load's force, N, and torque, N m: three signals each (a number, or a table).
+    #[serde(default)]
+    pub force: Option<[Signal; 3]>,
+    #[serde(default)]
+    pub torque: Option<[Signal; 3]>,
+    /// The axes the load is given in: `global` (default) or `marker` (turning with it).
+    #[serde(default)]
+    pub axes: LoadAxes,
+}
+
+/// Kinds of force elements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceKindName {
+    /// Point-to-point spring-damper: tension k (L − L₀) + c L̇.
+    SpringDamper,
+    /// A force and a torque on a marker.
+    Load,
+}
+
+/// The axes a load's components are in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadAxes {
+    #[default]
+    Global,
+    Marker,
+}
+
 /// A named output channel.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -273,6 +328,12 @@ pub struct ProbeItem {
     /// A point of a flexible body, body axes, m (`temperature`, `chord_deflection`).
     #[serde(default)]
     pub point: Option<[f64; 3]>,
+    /// The force element of `spring_tension` and `spring_energy`.
+    #[serde(default)]
+    pub force: Option<String>,
+    /// The joint of `joint_force` and `joint_torque`.
+    #[serde(default)]
+    pub joint: Option<String>,
     /// The node set of `temperature_min`, `temperature_max`, `temperature_mean`: the nodes
     /// inside this box (body axes, m); the whole body when absent.
     #[serde(default)]
@@ -332,6 +393,14 @@ pub enum ProbeKindName {
     StrainEnergy,
     /// Heat stored in a flexible body above its reference temperature, J.
     ThermalEnergy,
+    /// Tension of a spring-damper (positive pulling its ends together), N.
+    SpringTension,
+    /// Energy stored in a spring-damper's spring, ½ k (L − L₀)², J.
+    SpringEnergy,
+    /// Force the joint applies to its side-b body, global axes, N.
+    JointForce,
+    /// Torque the joint applies to its side-b body about the side-b marker, global axes, N m.
+    JointTorque,
 }
 
 /// The ground's built-in points and axes, which a scene may use without declaring them.
@@ -448,6 +517,10 @@ impl super::validate::Checker {
         self.unique_names("drivers", s.drivers.iter().map(|d| d.name.as_str()));
         for (i, d) in s.drivers.iter().enumerate() {
             self.driver_item(s, &format!("drivers[{i}]"), d);
+        }
+        self.unique_names("forces", s.forces.iter().map(|f| f.name.as_str()));
+        for (i, f) in s.forces.iter().enumerate() {
+            self.force_item(s, &format!("forces[{i}]"), f);
         }
         self.unique_names("probes", s.probes.iter().map(|p| p.name.as_str()));
         for (i, p) in s.probes.iter().enumerate() {
@@ -825,6 +898,30 @@ impl super::validate::Checker {
                 self.flexible_ref(s, key, p);
                 &["body"]
             }
+            K::SpringTension | K::SpringEnergy => {
+                if let Some(f) = need(self, "force", &p.force) {
+                    match s.forces.iter().find(|x| x.name == f) {
+                        None => {
+                            let names = s.forces.iter().map(|x| x.name.clone());
+                            self.fail(format!("{key}.force"), format!("no force `{f}` (forces: {})", list(names)));
+                        }
+                        Some(x) if x.kind != ForceKindName::SpringDamper => {
+                            self.fail(format!("{key}.force"), format!("`{f}` is not a spring_damper"))
+                        }
+                        Some(_) => {}
+                    }
+                }
+                &["force"]
+            }
+            K::JointForce | K::JointTorque => {
+                if let Some(j) = need(self, "joint", &p.joint) {
+                    if !s.joints.iter().any(|x| x.name == j) {
+                        let names = s.joints.iter().map(|x| x.name.clone());
+                        self.fail(format!("{key}.joint"), format!("no joint `{j}` (joints: {})", list(names)));
+                    }
+                }
+                &["joint", "component"]
+            }
         };
         let given = [
             ("marker", p.marker.is_some()),
@@ -837,6 +934,8 @@ impl super::validate::Checker {
             ("body", p.body.is_some()),
             ("point", p.point.is_some()),
             ("region", p.region.is_some()),
+            ("force", p.force.is_some()),
+            ("joint", p.joint.is_some()),
         ];
         for (field, present) in given {
             if present && !used.contains(&field) {
@@ -847,6 +946,77 @@ impl super::validate::Checker {
 }
 
 impl super::validate::Checker {
+    fn force_item(&mut self, s: &SystemScene, key: &str, f: &ForceItem) {
+        self.item_name(&format!("{key}.name"), &f.name);
+        let given = [
+            ("a", f.a.is_some()),
+            ("b", f.b.is_some()),
+            ("stiffness", f.stiffness != 0.0),
+            ("damping", f.damping != 0.0),
+            ("free_length", f.free_length.is_some()),
+            ("marker", f.marker.is_some()),
+            ("force", f.force.is_some()),
+            ("torque", f.torque.is_some()),
+            ("axes", f.axes != LoadAxes::Global),
+        ];
+        let used: &[&str] = match f.kind {
+            ForceKindName::SpringDamper => {
+                for (side, r) in [("a", &f.a), ("b", &f.b)] {
+                    match r {
+                        None => self.fail(
+                            format!("{key}.{side}"),
+                            format!("a spring_damper needs `{side}` (`body.marker` or `ground.point`)"),
+                        ),
+                        Some(r) => {
+                            self.marker_ref(s, &format!("{key}.{side}"), r);
+                        }
+                    }
+                }
+                if let (Some(a), Some(b)) = (&f.a, &f.b) {
+                    if split_marker_ref(a).map(|x| x.0) == split_marker_ref(b).map(|x| x.0) && a.starts_with("ground.")
+                    {
+                        self.fail(format!("{key}.b"), "both ends are on the ground");
+                    }
+                }
+                self.non_negative(&format!("{key}.stiffness"), f.stiffness, "stiffness, N/m");
+                self.non_negative(&format!("{key}.damping"), f.damping, "damping, N s/m");
+                if let Some(l) = f.free_length {
+                    self.non_negative(&format!("{key}.free_length"), l, "free length, m");
+                }
+                &["a", "b", "stiffness", "damping", "free_length"]
+            }
+            ForceKindName::Load => {
+                match &f.marker {
+                    None => self.fail(format!("{key}.marker"), "a load needs its `marker` (`body.marker`)"),
+                    Some(m) if m.starts_with("ground.") => {
+                        self.fail(format!("{key}.marker"), "a load acts on a body's marker, not on the ground")
+                    }
+                    Some(m) => {
+                        self.marker_ref(s, &format!("{key}.marker"), m);
+                    }
+                }
+                if f.force.is_none() && f.torque.is_none() {
+                    self.fail(format!("{key}.force"), "a load needs `force` or `torque` (three signals each)");
+                }
+                for (what, v, unit) in [("force", &f.force, "N"), ("torque", &f.torque, "N m")] {
+                    for (i, sig) in v.iter().flatten().enumerate() {
+                        self.finite_signal(&format!("{key}.{what}[{i}]"), sig, unit);
+                    }
+                }
+                &["marker", "force", "torque", "axes"]
+            }
+        };
+        for (field, present) in given {
+            if present && !used.contains(&field) {
+                let kind = match f.kind {
+                    ForceKindName::SpringDamper => "spring_damper",
+                    ForceKindName::Load => "load",
+                };
+                self.fail(format!("{key}.{field}"), format!("a `{kind}` force does not use `{field}`"));
+            }
+        }
+    }
+
     /// The `body` of a flexible-body probe: present, and a flexible body.
     fn flexible_ref<'s>(&mut self, s: &'s SystemScene, key: &str, p: &ProbeItem) -> Option<&'s str> {
         let flexible = || list(s.bodies.iter().filter(|b| b.kind == BodyKindName::Flexible).map(|b| b.name.clone()));
@@ -899,5 +1069,9 @@ pub fn kind_name(k: ProbeKindName) -> &'static str {
         ProbeKindName::TemperatureMean => "temperature_mean",
         ProbeKindName::StrainEnergy => "strain_energy",
         ProbeKindName::ThermalEnergy => "thermal_energy",
+        ProbeKindName::SpringTension => "spring_tension",
+        ProbeKindName::SpringEnergy => "spring_energy",
+        ProbeKindName::JointForce => "joint_force",
+        ProbeKindName::JointTorque => "joint_torque",
     }
 }

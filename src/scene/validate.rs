@@ -33,8 +33,8 @@ pub(super) struct Checker {
 enum SignalKind {
     /// Absolute temperature, K: finite and > 0.
     AbsoluteTemperature,
-    /// Any finite number (heat flux, W/m²).
-    Finite,
+    /// Any finite number, in this unit.
+    Finite(&'static str),
 }
 
 impl Checker {
@@ -250,11 +250,16 @@ impl Checker {
         }
     }
 
+    /// A signal of finite values in `unit`.
+    pub(super) fn finite_signal(&mut self, key: &str, sig: &Signal, unit: &'static str) {
+        self.signal(key, sig, SignalKind::Finite(unit));
+    }
+
     fn signal(&mut self, key: &str, sig: &Signal, kind: SignalKind) {
         let check_value = |c: &mut Checker, key: &str, v: f64| match kind {
             SignalKind::AbsoluteTemperature => c.positive(key, v, "absolute temperature, K"),
-            SignalKind::Finite => {
-                c.finite(key, v, "W/m²");
+            SignalKind::Finite(unit) => {
+                c.finite(key, v, unit);
             }
         };
         match sig {
@@ -315,7 +320,7 @@ impl Checker {
                     }
                 }
                 PatchLoad::HeatFlux { flux } => {
-                    self.signal(&format!("{key}.load.flux"), flux, SignalKind::Finite);
+                    self.signal(&format!("{key}.load.flux"), flux, SignalKind::Finite("W/m²"));
                 }
                 PatchLoad::Convection { film_coefficient, ambient } => {
                     self.positive(

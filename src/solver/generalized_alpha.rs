@@ -215,6 +215,7 @@ impl Eval {
         p_t: &[Vec<f64>],
     ) {
         mech.dynamics_into(q, v, p_t, &mut self.ws, &mut self.dynamics);
+        mech.add_applied_forces(t, q, v, p_t, &mut self.ws, &mut self.dynamics.forces);
         mech.constraints_into(t, q, v, p_t, &mut self.ws, &mut self.cons);
         // r = M v̇ − h + Jᵀ λ, M block diagonal by body; on slices of the column-major
         // buffers (nalgebra's general gemv on views costs more in set-up than in flops here).

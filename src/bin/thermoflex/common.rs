@@ -68,17 +68,6 @@ pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
     bar
 }
 
-/// CPU time of this process so far (user + system), s.
-pub fn cpu_seconds() -> f64 {
-    // SAFETY: getrusage only writes the struct we pass.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) } != 0 {
-        return f64::NAN;
-    }
-    let tv = |t: libc::timeval| t.tv_sec as f64 + 1e-6 * t.tv_usec as f64;
-    tv(usage.ru_utime) + tv(usage.ru_stime)
-}
-
 /// Progress of a job made of named stages, some of which report a fraction (e.g. the
 /// eigensolver's converged pairs): `[stage k/n] label` and, inside a stage that reports
 /// one, a bar of its fraction. Hidden when stderr is not a terminal.

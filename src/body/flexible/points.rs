@@ -137,6 +137,16 @@ impl FlexibleBody {
         e
     }
 
+    /// The nodal rows (mesh, cells, boundary faces) the body's pictures are drawn from.
+    pub fn field(&self) -> &crate::reduction::FieldRows {
+        &self.field
+    }
+
+    /// The reference temperature T_ref, K.
+    pub fn reference_temperature(&self) -> f64 {
+        self.t_ref
+    }
+
     /// Number of interfaces (the body's markers).
     pub fn n_interfaces(&self) -> usize {
         self.interfaces.len()
