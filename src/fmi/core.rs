@@ -22,7 +22,8 @@
 use super::arrays::Arrays;
 use crate::body::{Body, Config, FreeBody, FreeInputs, ThermalInputs};
 use crate::reduction::{PatchKind, ReducedBody};
-use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
+use crate::solver::sdirk::{Ode, Sdirk2};
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// Causality of a variable (FMI vocabulary, kept free of FMI types).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -716,61 +717,19 @@ impl Model {
         }
     }
 
-    /// One SDIRK2 step of size `dt` from the current state; returns the new state with θ
-    /// projected back to unit norm.
+    /// One SDIRK2 step of size `dt` from the current state (a fresh Newton matrix every
+    /// step); returns the new state with θ projected back to unit norm.
     fn sdirk_step(&self, dt: f64) -> Result<Vec<f64>, String> {
-        const GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
-        let n = self.layout.n_x();
-        let x0 = &self.state.x;
-        let u = &self.state.inputs;
-        let jac = self.jacobian(x0)?;
-        let iter = DMatrix::<f64>::identity(n, n) - jac * (dt * GAMMA);
-        let lu = iter.lu();
-        // Stage i solves Y = x0 + dt (known) + dt γ f(Y); K = f(Y).
-        let stage = |known: &DVector<f64>| -> Result<DVector<f64>, String> {
-            let base = DVector::from_column_slice(x0) + known * dt;
-            let mut y = base.clone();
-            let mut f = vec![0.0; n];
-            for _ in 0..12 {
-                self.derivatives_of(y.as_slice(), u, &mut f)?;
-                let fv = DVector::from_column_slice(&f);
-                let g = &y - &base - fv * (dt * GAMMA);
-                let delta = lu.solve(&(-g)).ok_or("singular Newton matrix")?;
-                y += &delta;
-                let conv = (0..n).all(|i| delta[i].abs() <= 1e-10 * (self.nominals[i] + y[i].abs()));
-                if conv {
-                    self.derivatives_of(y.as_slice(), u, &mut f)?;
-                    return Ok(DVector::from_column_slice(&f));
-                }
-            }
-            Err("Newton iteration did not converge".into())
-        };
-        let k1 = stage(&DVector::zeros(n))?;
-        let k2 = stage(&(&k1 * (1.0 - GAMMA)))?;
-        let mut x = (DVector::from_column_slice(x0) + (k1 * (1.0 - GAMMA) + k2 * GAMMA) * dt).as_slice().to_vec();
-        self.free.normalize(&mut x);
-        Ok(x)
-    }
-
-    /// ∂f/∂x by forward differences, step √ε · max(|x_j|, nominal_j).
-    fn jacobian(&self, x: &[f64]) -> Result<DMatrix<f64>, String> {
-        let n = x.len();
-        let u = &self.state.inputs;
-        let mut f0 = vec![0.0; n];
-        self.derivatives_of(x, u, &mut f0)?;
-        let mut j = DMatrix::zeros(n, n);
-        let mut xp = x.to_vec();
-        let mut fp = vec![0.0; n];
-        for c in 0..n {
-            let d = f64::EPSILON.sqrt() * x[c].abs().max(self.nominals[c]);
-            xp[c] = x[c] + d;
-            self.derivatives_of(&xp, u, &mut fp)?;
-            xp[c] = x[c];
-            for r in 0..n {
-                j[(r, c)] = (fp[r] - f0[r]) / d;
+        struct Frozen<'a>(&'a Model);
+        impl Ode for Frozen<'_> {
+            fn rate(&mut self, _: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+                self.0.derivatives_of(y, &self.0.state.inputs, dy)
             }
         }
-        Ok(j)
+        let mut x = self.state.x.clone();
+        Sdirk2::new(0).step(&mut Frozen(self), self.state.time, dt, &mut x, &self.nominals)?;
+        self.free.normalize(&mut x);
+        Ok(x)
     }
 }
 

@@ -103,7 +103,7 @@ impl Force {
 
     /// The attachments whose markers this element reads: (side a, side b); a load reads
     /// only its marker (side b is the ground).
-    pub(super) fn sides(&self) -> (Attach, Attach) {
+    pub fn sides(&self) -> (Attach, Attach) {
         match self {
             Force::SpringDamper { a, b, .. } => (*a, *b),
             Force::Load { body, marker, .. } => (

@@ -61,6 +61,19 @@ pub enum JointKind {
 }
 
 impl JointKind {
+    /// For each equation (in the order the rows are written): whether it is a position
+    /// equation (m) rather than an orientation one (a dot product of unit axes).
+    pub fn translational_rows(&self) -> Vec<bool> {
+        match self {
+            JointKind::Spherical => vec![true; 3],
+            JointKind::Universal { .. } => vec![true, true, true, false],
+            JointKind::Revolute => vec![true, true, true, false, false],
+            JointKind::Fixed => vec![true, true, true, false, false, false],
+            JointKind::Cylindrical => vec![false, false, true, true],
+            JointKind::Prismatic => vec![false, false, true, true, false],
+        }
+    }
+
     /// Number of scalar constraint equations.
     pub fn n_equations(&self) -> usize {
         match self {
@@ -164,6 +177,47 @@ impl<'m> Kin<'m> {
     fn axis(&self, local: &Vector3<f64>) -> Vector3<f64> {
         self.rot * local
     }
+}
+
+/// One side of a joint evaluated outside a mechanism ([`joint_rows`]): a ground frame, or
+/// a marker's kinematics whose Jacobians cover the caller's columns from `offset` on.
+pub enum JointSide<'m> {
+    Ground(Frame),
+    Marker { marker: &'m crate::body::Marker, offset: usize },
+}
+
+impl<'m> JointSide<'m> {
+    fn kin(&self) -> Kin<'m> {
+        match self {
+            JointSide::Ground(f) => Kin::ground(f),
+            JointSide::Marker { marker, offset } => Kin::marker(marker, *offset),
+        }
+    }
+}
+
+fn empty_eval(n: usize, n_cols: usize) -> ConstraintEval {
+    ConstraintEval {
+        phi: nalgebra::DVector::zeros(n),
+        jac: DMatrix::zeros(n, n_cols),
+        phi_t: nalgebra::DVector::zeros(n),
+        gamma: nalgebra::DVector::zeros(n),
+    }
+}
+
+/// The equations of a joint of `kind` between `a` and `b`, with J over `n_cols` columns: what
+/// a host that joins bodies by penalty forces instead of constraints needs
+/// (docs/theory.md, "Joints").
+pub fn joint_rows(kind: &JointKind, a: &JointSide, b: &JointSide, n_cols: usize) -> ConstraintEval {
+    let mut ev = empty_eval(kind.n_equations(), n_cols);
+    Rows { ev: &mut ev, row: 0 }.joint(kind, &a.kin(), &b.kin());
+    ev
+}
+
+/// The equation of a rotational driver of the marker side `m` (see [`RotationalDriver`]).
+pub fn driver_row(m: &JointSide, ground: &Matrix3<f64>, law: &AngleLaw, t: f64, n_cols: usize) -> ConstraintEval {
+    let mut ev = empty_eval(1, n_cols);
+    Rows { ev: &mut ev, row: 0 }.driver(&m.kin(), ground, law, t);
+    ev
 }
 
 /// Output of a constraint evaluation, rows in joint order then driver order.

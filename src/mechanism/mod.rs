@@ -14,7 +14,9 @@ mod joints;
 mod thermal;
 
 pub use forces::{Force, LoadLaw};
-pub use joints::{AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, RotationalDriver};
+pub use joints::{
+    AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, JointSide, RotationalDriver, driver_row, joint_rows,
+};
 pub use thermal::FirstOrder;
 
 use crate::body::{Body, Config, Marker};
@@ -280,6 +282,11 @@ impl Mechanism {
         }
         self.forces.push(force);
         Ok(self.forces.len() - 1)
+    }
+
+    /// The drivers, in order.
+    pub fn drivers(&self) -> &[RotationalDriver] {
+        &self.drivers
     }
 
     /// The force elements, in order.

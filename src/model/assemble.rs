@@ -81,6 +81,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
     // Bodies: the named markers first (index = position in the scene's list: a rigid body's
     // markers, a flexible body's interfaces), then one marker per joint side, added below.
     let mut built: Vec<Building> = Vec::new();
+    let mut marker_frames: Vec<Vec<(usize, Matrix3<f64>)>> = vec![Vec::new(); s.bodies.len()];
     let mut placement: Vec<UnitQuaternion<f64>> = Vec::new();
     let mut flexible = Vec::new();
     for (i, b) in s.bodies.iter().enumerate() {
@@ -171,6 +172,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
                         Some(m) if s.bodies[body].kind == BodyKindName::Rigid => vec(&m.position),
                         _ => Vector3::zeros(),
                     };
+                    marker_frames[body].push((marker, local));
                     let marker = built[body].add_joint_marker(marker, position, local);
                     (Attach::Marker { body, marker }, Some((body, marker)))
                 }
@@ -272,6 +274,7 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
         drivers,
         probes,
         flexible,
+        marker_frames,
         settings: RunSettings {
             end_time: s.solver.end_time,
             step: s.solver.step,

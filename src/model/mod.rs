@@ -16,7 +16,7 @@ mod slider_crank;
 
 pub use assemble::{ModelError, build_system};
 pub use bodies::{BodyOrigin, BodyProgress, load_bodies};
-pub use probe::{DriverInfo, Point, Probe, ProbeKind, Reaction, Sampler, Statistic};
+pub use probe::{DriverInfo, Point, Probe, ProbeKind, ProbeState, Reaction, Sampler, Statistic};
 pub use run::{Flow, Observer, Recorder, RunReport, simulate};
 pub use slider_crank::{CRANK, ROD, SLIDER, general_form, slider_crank};
 
@@ -98,6 +98,9 @@ pub struct Model {
     pub probes: Vec<Probe>,
     /// Copies of the flexible bodies (for their outputs) with their body indices.
     pub flexible: Vec<(usize, FlexibleBody)>,
+    /// Per body, its joint-side markers (after its named ones, in order): the named marker
+    /// each copies and the constant turn of its frame (body axes at t = 0 → joint frame).
+    pub marker_frames: Vec<Vec<(usize, nalgebra::Matrix3<f64>)>>,
     /// How to run it.
     pub settings: RunSettings,
 }
@@ -128,8 +131,9 @@ impl Model {
         )
     }
 
-    /// One sample row (`time` and the probes) of the solver's current state.
-    pub fn sample(&self, sampler: &mut Sampler, solver: &GeneralizedAlpha, row: &mut Vec<f64>) {
+    /// One sample row (`time` and the probes) of a state (the solver's, or another with
+    /// this model's mechanism).
+    pub fn sample(&self, sampler: &mut Sampler, solver: &dyn ProbeState, row: &mut Vec<f64>) {
         let cx = probe::ProbeContext { drivers: &self.drivers, flexible: &self.flexible };
         row.clear();
         row.push(solver.time());

@@ -2,8 +2,10 @@
 //! model by resolved indices (bodies, markers, drivers), never by the scene's names; the
 //! names live in the column headers.
 
-use crate::body::{BodyPoint, FlexibleBody};
+use crate::body::{BodyPoint, Config, FlexibleBody};
+use crate::mechanism::{Mechanism, Pose};
 use crate::solver::GeneralizedAlpha;
+use nalgebra::DVector;
 use nalgebra::{Matrix3, Vector3};
 
 /// A point a probe reads: marker `marker` of body `body`, or a ground point.
@@ -74,11 +76,12 @@ impl Reaction {
     /// (force, torque about the marker), global, that the joint's constraint forces apply
     /// to the body: the body's generalized constraint force −J_bᵀ λ has the resultant force
     /// in its Ṙ rows and the body-axis moment about the frame origin R in its ω̄ rows.
-    fn wrench(&self, s: &GeneralizedAlpha) -> (Vector3<f64>, Vector3<f64>) {
+    fn wrench(&self, s: &dyn ProbeState) -> (Vector3<f64>, Vector3<f64>) {
+        let nan = Vector3::repeat(f64::NAN);
+        let Some(lambda) = s.multipliers() else { return (nan, nan) };
         let mech = s.mechanism();
         let ev = mech.constraints(s.time(), s.poses(), s.velocities(), s.thermal_outputs());
         let cols = mech.vel_range(self.body);
-        let lambda = s.multipliers();
         let mut g = [0.0; 6];
         for (k, gk) in g.iter_mut().enumerate() {
             *gk = -self.rows.clone().map(|r| ev.jac[(r, cols.start + k)] * lambda[r]).sum::<f64>();
@@ -146,6 +149,47 @@ impl Probe {
     }
 }
 
+/// The state probes read: the monolithic solver's, or any other that has the mechanism's
+/// poses, velocities and thermal outputs (a co-simulation host's, say).
+pub trait ProbeState {
+    fn time(&self) -> f64;
+    fn mechanism(&self) -> &Mechanism;
+    fn poses(&self) -> &[Pose];
+    fn velocities(&self) -> &DVector<f64>;
+    fn thermal_outputs(&self) -> &[Vec<f64>];
+    /// The constraint multipliers λ, when the state has them (probes of constraint forces
+    /// give NaN without).
+    fn multipliers(&self) -> Option<&DVector<f64>>;
+    /// Configuration of body `b`.
+    fn config(&self, b: usize) -> Config<'_> {
+        self.mechanism().config(b, self.poses(), self.velocities(), self.thermal_outputs())
+    }
+}
+
+impl ProbeState for GeneralizedAlpha<'_> {
+    fn time(&self) -> f64 {
+        GeneralizedAlpha::time(self)
+    }
+    fn mechanism(&self) -> &Mechanism {
+        GeneralizedAlpha::mechanism(self)
+    }
+    fn poses(&self) -> &[Pose] {
+        GeneralizedAlpha::poses(self)
+    }
+    fn velocities(&self) -> &DVector<f64> {
+        GeneralizedAlpha::velocities(self)
+    }
+    fn thermal_outputs(&self) -> &[Vec<f64>] {
+        GeneralizedAlpha::thermal_outputs(self)
+    }
+    fn multipliers(&self) -> Option<&DVector<f64>> {
+        Some(GeneralizedAlpha::multipliers(self))
+    }
+    fn config(&self, b: usize) -> Config<'_> {
+        GeneralizedAlpha::config(self, b)
+    }
+}
+
 /// What a probe needs from the model besides the solver state.
 pub(crate) struct ProbeContext<'a> {
     /// Per driver: its constraint row, its ground frame's rotation and its law's (φ, φ̇) at t.
@@ -182,7 +226,7 @@ impl Sampler {
     }
 
     /// Evaluate every probe at the solver's current state, appending to `row`.
-    pub(crate) fn sample(&mut self, probes: &[Probe], cx: &ProbeContext, s: &GeneralizedAlpha, row: &mut Vec<f64>) {
+    pub(crate) fn sample(&mut self, probes: &[Probe], cx: &ProbeContext, s: &dyn ProbeState, row: &mut Vec<f64>) {
         let mech = s.mechanism();
         let point = |p: &Point| -> (Vector3<f64>, Vector3<f64>) {
             match *p {
@@ -236,8 +280,8 @@ impl Sampler {
                     });
                 }
                 ProbeKind::ConstraintResidual => {
-                    let (phi, _) = s.constraint_residuals();
-                    row.push(phi.amax());
+                    let ev = mech.constraints(s.time(), s.poses(), s.velocities(), s.thermal_outputs());
+                    row.push(ev.phi.amax());
                 }
                 ProbeKind::EulerNormError => {
                     let e = (0..mech.n_bodies())
@@ -291,8 +335,8 @@ impl Sampler {
 /// With M v̇ + Jᵀ λ = h the constraint force is −J_dᵀ λ_d; the driver row is
 /// J_d = (e × c)ᵀ J_ω (docs/theory.md, "Joints"), so the torque vector is −λ_d (e × c) and
 /// its component along the axis z_g is −λ_d e · (c × z_g) = −λ_d e · (x_g cos φ + y_g sin φ).
-fn driver_torque(d: &DriverInfo, s: &GeneralizedAlpha) -> f64 {
-    let lambda = s.multipliers()[d.row];
+fn driver_torque(d: &DriverInfo, s: &dyn ProbeState) -> f64 {
+    let Some(lambda) = s.multipliers().map(|l| l[d.row]) else { return f64::NAN };
     let m = s.mechanism().body(d.body).marker(d.marker, &s.config(d.body));
     let e: Vector3<f64> = m.rotation.column(0).into();
     let phi = d.phi0 + d.speed * s.time();
