@@ -25,6 +25,7 @@
 //! See `docs/theory.md` for the equations, with the same symbols as the code.
 
 pub mod body;
+pub mod check;
 pub mod fe;
 pub mod fmi;
 mod kernels;

@@ -1,12 +1,14 @@
-//! `thermoflex check`: the rod FMU driven through its C ABI in the external crank-slider loop
-//! agrees with the monolithic solver on the default (heated) scene, and the command fails
-//! (exit code 2) when the tolerance is made impossible — so the check can fail.
+//! `thermoflex check`: each flexible body's FMU driven through its C ABI in a host that joins
+//! the bodies by penalty spring-dampers agrees with the monolithic solver, probe by probe, on
+//! the default (heated) slider-crank and on general scenes with one and two FMUs; and the
+//! command fails (exit code 2) when the tolerance is made impossible — so the check can fail.
 //!
-//! Tolerances (stated by `check` itself and written to check.json): slider position and
-//! mid-span deflection within 3 δ + 1e-3 × excursion, δ = (max|F_pin| + max|F_slider|)/k the
-//! stretch of the spring-damper joints of stiffness k; temperatures within 1e-3 × excursion
-//! (the heat equation does not see the joints). Here we also check that the errors are not
-//! suspiciously zero (the two runs really are different computations).
+//! Tolerances (stated by `check` itself and written to check.json, see thermoflex::check):
+//! length probes within 3 δ + allowance, δ the joints' largest penalty stretch summed, angle
+//! probes 3 δ / arm + allowance, temperatures the allowance alone (the heat equation does not
+//! see the joints); the allowance is 1e-3 of the probe's range plus 5× the monolithic run's
+//! own step-halving difference. Here we also check that the errors are not suspiciously zero
+//! (the two runs really are different computations).
 
 use std::path::Path;
 use std::process::Command;
@@ -44,6 +46,33 @@ fn external_loop_agrees_with_monolithic_and_can_fail() {
     assert_eq!(code, 2, "an impossible tolerance must fail:\n{text}");
     assert!(text.contains("FAIL"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// General scenes: the welded cantilever (one FMU, a fixed joint to the ground) and the
+/// heated four-bar (two FMUs, a rigid crank in the host, a motor): every compared probe
+/// agrees, and the temperatures and pin positions are really compared.
+#[test]
+fn general_scenes_agree_probe_by_probe() {
+    for (scene, end, fmus, compared) in [
+        ("cantilever_heated", "0.05", 1, &["tip.y", "bow", "T_centre"][..]),
+        ("four_bar_heated", "0.02", 2, &["rocker_angle", "coupler_rocker_pin.x", "band_temperature"][..]),
+    ] {
+        let dir = std::env::temp_dir().join(format!("thermoflex-cli-check-{scene}-{}", std::process::id()));
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(format!("{scene}.toml"));
+        let (code, text) = check(&[path.to_str().unwrap(), "--end-time", end, "--out", dir.to_str().unwrap()]);
+        assert_eq!(code, 0, "{scene}: check should pass:\n{text}");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("check.json")).unwrap()).unwrap();
+        assert_eq!(json["agree"], true);
+        assert_eq!(json["fmus"].as_array().unwrap().len(), fmus, "{scene}: one FMU per flexible body");
+        let q = json["quantities"].as_array().unwrap();
+        for want in compared {
+            let e = q.iter().find(|e| e["quantity"] == *want).unwrap_or_else(|| panic!("{scene}: {want}"));
+            assert_eq!(e["compared"], true, "{scene}: {want} is compared");
+            assert!(e["max_error"].as_f64().unwrap() <= e["tolerance"].as_f64().unwrap());
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
 
 /// The host alone (`thermoflex::fmi::host`) on the default rod FMU: it loads the packaged

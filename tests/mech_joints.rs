@@ -195,3 +195,34 @@ fn invalid_joints_are_errors() {
     );
     assert_eq!(m.n_constraints(), 0);
 }
+
+/// A penalty host (thermoflex::check) weights each joint row as a position or an
+/// orientation equation: the flags cover every row, and a row flagged as a position has the
+/// dimension of one (its value scales with the joint's size, an orientation row's does not).
+#[test]
+fn translational_rows_flag_every_row_by_its_dimension() {
+    use thermoflex::body::Marker;
+    use thermoflex::mechanism::{JointSide, joint_rows};
+    let mut rng = Rng(7);
+    for kind in kinds(&mut rng) {
+        let flags = kind.translational_rows();
+        assert_eq!(flags.len(), kind.n_equations(), "{kind:?}");
+        // Side b displaced and turned a little from side a; then the same geometry scaled 10×.
+        let value = |scale: f64| {
+            let mut m = Marker::zeros(6);
+            m.position = Vector3::new(0.01, -0.02, 0.015) * scale;
+            m.rotation = nalgebra::Rotation3::from_scaled_axis(Vector3::new(0.02, -0.01, 0.03)).into_inner();
+            let ground = Frame { position: Vector3::zeros(), rotation: Matrix3::identity() };
+            joint_rows(&kind, &JointSide::Ground(ground), &JointSide::Marker { marker: &m, offset: 0 }, 6).phi
+        };
+        let (small, large) = (value(1.0), value(10.0));
+        for (i, &t) in flags.iter().enumerate() {
+            if small[i].abs() < 1e-12 {
+                continue;
+            }
+            let ratio = large[i] / small[i];
+            let expected = if t { 10.0 } else { 1.0 };
+            assert!((ratio - expected).abs() < 1e-9, "{kind:?} row {i}: ratio {ratio}, flagged translational {t}");
+        }
+    }
+}

@@ -53,4 +53,5 @@ mod reduction_file;
 mod reduction_thermal_shifted;
 mod scene_errors;
 mod scene_files;
+mod solver_sdirk;
 mod study_sweep;

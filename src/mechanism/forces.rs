@@ -64,39 +64,38 @@ impl Force {
         Some((stiffness * stretch + damping * n.dot(&(vb - va)), 0.5 * stiffness * stretch * stretch))
     }
 
-    /// Add this element's generalized forces at time `t` to `h`, given its markers'
-    /// kinematics (`ma`, `mb`: side a and b of a spring-damper; `ma` the marker of a load)
-    /// and the bodies' velocity offsets `offset(body)`.
-    pub(super) fn add_to(
-        &self,
-        t: f64,
-        ma: &Marker,
-        mb: &Marker,
-        offset: &dyn Fn(usize) -> usize,
-        h: &mut DVector<f64>,
-    ) {
+    /// The (force, torque) this element applies at time `t` to each of its sides (a, b),
+    /// global, given their markers' kinematics (`ma`, `mb`; a load's marker is `ma` and its
+    /// side b is the ground, which gets nothing).
+    pub fn wrenches(&self, t: f64, ma: &Marker, mb: &Marker) -> [(Vector3<f64>, Vector3<f64>); 2] {
+        let zero = Vector3::zeros();
         match self {
             Force::SpringDamper { a, b, .. } => {
-                let Some((f, _)) = self.tension(ma, mb) else { return };
+                let Some((f, _)) = self.tension(ma, mb) else { return [(zero, zero); 2] };
                 let d = point(b, mb).0 - point(a, ma).0;
                 let l = d.norm();
                 if l == 0.0 {
-                    return;
+                    return [(zero, zero); 2];
                 }
                 // Tension pulls a towards b and b towards a.
                 let on_a = d * (f / l);
-                let zero = Vector3::zeros();
-                if let Attach::Marker { body, .. } = a {
-                    add_wrench(h, offset(*body), ma, &on_a, &zero);
-                }
-                if let Attach::Marker { body, .. } = b {
-                    add_wrench(h, offset(*body), mb, &(-on_a), &zero);
-                }
+                [(on_a, zero), (-on_a, zero)]
             }
-            Force::Load { body, law, marker_axes, .. } => {
+            Force::Load { law, marker_axes, .. } => {
                 let (f, tau) = law(t);
                 let (f, tau) = if *marker_axes { (ma.rotation * f, ma.rotation * tau) } else { (f, tau) };
-                add_wrench(h, offset(*body), ma, &f, &tau);
+                [(f, tau), (zero, zero)]
+            }
+        }
+    }
+
+    /// Add this element's generalized forces at time `t` to `h`, given its markers'
+    /// kinematics (see [`Force::wrenches`]) and the bodies' velocity offsets `offset(body)`.
+    pub fn add_to(&self, t: f64, ma: &Marker, mb: &Marker, offset: &dyn Fn(usize) -> usize, h: &mut DVector<f64>) {
+        let (a, b) = self.sides();
+        for ((side, m), (f, tau)) in [(a, ma), (b, mb)].iter().zip(self.wrenches(t, ma, mb)) {
+            if let Attach::Marker { body, .. } = side {
+                add_wrench(h, offset(*body), m, &f, &tau);
             }
         }
     }
