@@ -37,8 +37,8 @@ pub struct EffectPrice {
     /// (on, off) variants; Err: why that variant cannot be built.
     pub on: Result<Variant, String>,
     pub off: Result<Variant, String>,
-    /// Error of the off run against the on run, per [`super::ERROR_QUANTITIES`].
-    pub shift: Option<[f64; 5]>,
+    /// Error of the off run against the on run, per probe column (name, relative error).
+    pub shift: Option<Vec<(String, f64)>>,
 }
 
 fn set_switch(sw: &mut EffectSwitches, e: Effect, v: bool) {
@@ -138,7 +138,11 @@ pub fn price_list(scene: &Scene, base_dir: &Path, end_time: f64, progress: &mut 
         let on = variant(&on_scene, base_dir, end_time, &mut cache);
         let off = variant(&off_scene, base_dir, end_time, &mut cache);
         let shift = match (&on, &off) {
-            (Ok(a), Ok(b)) => Some(errors(&b.run, &a.run, None).quantities),
+            (Ok(a), Ok(b)) => {
+                let names = super::default_quantities(&a.run.columns);
+                let e = errors(&b.run, &a.run, None, &names).quantities;
+                Some(names.into_iter().zip(e).collect())
+            }
             _ => None,
         };
         out.push(EffectPrice {
@@ -159,7 +163,7 @@ pub fn markdown(scene: &str, prices: &[EffectPrice], end_time: f64, as_given: Op
     let _ = writeln!(s, "### Effects' price list of `{scene}`\n");
     let _ = writeln!(
         s,
-        "Each effect forced on and forced off (`[effects]`), everything else as the scene infers it. Cost per derivative evaluation = one FlexibleBody mass matrix + generalized forces; wall time per simulated second of the monolithic run (run to {end_time} s). \"Answer moves\" = max-norm change when the effect is off, relative to the on run's range (slider / deflection / elongation / T_max).\n"
+        "Each effect forced on and forced off (`[effects]`), everything else as the scene infers it. Cost per derivative evaluation = one FlexibleBody mass matrix + generalized forces; wall time per simulated second of the monolithic run (run to {end_time} s). \"Answer moves\" = max-norm change when the effect is off, relative to the on run's range, per probe.\n"
     );
     let _ = writeln!(
         s,
@@ -180,8 +184,13 @@ pub fn markdown(scene: &str, prices: &[EffectPrice], end_time: f64, as_given: Op
         };
         let eval = pair(&|v| format!("{:.1}", v.eval_seconds * 1e6));
         let wall = pair(&|v| format!("{:.2}", v.wall_per_sim_second));
-        let shift = match p.shift {
-            Some(q) => format!("{:.1e} / {:.1e} / {:.1e} / {:.1e}", q[0], q[1], q[2], q[3]),
+        let shift = match &p.shift {
+            Some(q) => q
+                .iter()
+                .filter(|(n, _)| n != "crank_angle")
+                .map(|(n, e)| format!("{n} {e:.1e}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             None => {
                 let why = [&p.on, &p.off].iter().find_map(|v| v.as_ref().err().cloned()).unwrap_or_default();
                 format!("n/a ({})", why.lines().next().unwrap_or("").chars().take(90).collect::<String>())

@@ -44,27 +44,22 @@ pub enum FmuPath {
     Skip(String),
 }
 
-/// The repository's script (the study is a development tool run from a source checkout).
-pub fn default_script() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join("study_fmu_cvode.py")
-}
-
-/// The Python to use: `given` (`--python`), else `$THERMOFLEX_PYTHON`, else the test
-/// suite's venv `target/pyvenv/bin/python` of this checkout; it must import fmpy's CVode.
-pub fn find_python(given: Option<&Path>) -> Result<PathBuf, String> {
-    let (python, from) = match (given, std::env::var_os("THERMOFLEX_PYTHON")) {
-        (Some(p), _) => (p.to_path_buf(), "--python"),
-        (None, Some(p)) => (PathBuf::from(p), "THERMOFLEX_PYTHON"),
-        (None, None) => {
-            let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/pyvenv/bin/python");
+/// The Python to use: `given` (`--python`), else `$THERMOFLEX_PYTHON`, else `fallback` (the
+/// caller's default, e.g. a checkout's test venv); it must import fmpy's CVode.
+pub fn find_python(given: Option<&Path>, fallback: Option<&Path>) -> Result<PathBuf, String> {
+    let (python, from) = match (given, std::env::var_os("THERMOFLEX_PYTHON"), fallback) {
+        (Some(p), _, _) => (p.to_path_buf(), "--python"),
+        (None, Some(p), _) => (PathBuf::from(p), "THERMOFLEX_PYTHON"),
+        (None, None, Some(venv)) => {
             if !venv.is_file() {
                 return Err(format!(
                     "no Python with fmpy: give --python PATH or THERMOFLEX_PYTHON, or create {} (bash tests/run_python.sh does)",
                     venv.display()
                 ));
             }
-            (venv, "the test venv")
+            (venv.to_path_buf(), "the default venv")
         }
+        (None, None, None) => return Err("no Python with fmpy: give --python PATH or THERMOFLEX_PYTHON".into()),
     };
     let out = Command::new(&python)
         .args(["-c", "import fmpy.sundials"])
@@ -80,11 +75,20 @@ pub fn find_python(given: Option<&Path>) -> Result<PathBuf, String> {
     Ok(python)
 }
 
+/// Where the FMU path's programs are: the Python (`--python`, or the fallback tried after
+/// `$THERMOFLEX_PYTHON`) and the loop script (examples/study_fmu_cvode.py of a checkout).
+#[derive(Clone, Debug)]
+pub struct Programs<'a> {
+    pub python: Option<&'a Path>,
+    pub python_fallback: Option<&'a Path>,
+    pub script: &'a Path,
+}
+
 /// The FMU path as the CLI sets it up: `Run` when a Python with fmpy, the script and the
 /// cdylib are found, else `Skip` with the reason.
 pub fn configure(
     scene_file: Option<&Path>,
-    python: Option<&Path>,
+    programs: &Programs,
     work_dir: &Path,
     tolerances: Vec<f64>,
     joint_stiffness: f64,
@@ -92,11 +96,11 @@ pub fn configure(
     let Some(scene_file) = scene_file else {
         return FmuPath::Skip("the built-in scene has no file for the script to read: name the scene file".into());
     };
-    let python = match find_python(python) {
+    let python = match find_python(programs.python, programs.python_fallback) {
         Ok(p) => p,
         Err(why) => return FmuPath::Skip(why),
     };
-    let script = default_script();
+    let script = programs.script.to_path_buf();
     if !script.is_file() {
         return FmuPath::Skip(format!("{} not found (the FMU path runs from a source checkout)", script.display()));
     }
@@ -161,6 +165,7 @@ pub(crate) fn run_one(p: &Prepared, o: &FmuOptions, rtol: f64, end_time: f64, in
         n_states: p.n_states,
         cpu_seconds: f64::NAN,
         reduction_seconds: p.reduction_seconds,
+        columns: Vec::new(),
         samples: Vec::new(),
         temperatures: Vec::new(),
         final_p_t: Vec::new(),
@@ -169,7 +174,8 @@ pub(crate) fn run_one(p: &Prepared, o: &FmuOptions, rtol: f64, end_time: f64, in
         joint_stretch: None,
     };
     match run_script(p, o, rtol, end_time, interval) {
-        Ok((samples, cpu, stretch)) => {
+        Ok((columns, samples, cpu, stretch)) => {
+            r.columns = columns;
             r.samples = samples;
             r.cpu_seconds = cpu;
             r.joint_stretch = Some(stretch);
@@ -179,13 +185,10 @@ pub(crate) fn run_one(p: &Prepared, o: &FmuOptions, rtol: f64, end_time: f64, in
     r
 }
 
-fn run_script(
-    p: &Prepared,
-    o: &FmuOptions,
-    rtol: f64,
-    end_time: f64,
-    interval: f64,
-) -> Result<(Vec<[f64; 8]>, f64, f64), String> {
+/// What the script gave: its columns, its rows, its CPU time and the joints' stretch.
+type ScriptRun = (Vec<String>, Vec<Vec<f64>>, f64, f64);
+
+fn run_script(p: &Prepared, o: &FmuOptions, rtol: f64, end_time: f64, interval: f64) -> Result<ScriptRun, String> {
     let tag = format!("rtol{rtol:.0e}");
     let csv = o.work_dir.join(format!("cvode_{tag}.csv"));
     let summary = o.work_dir.join(format!("cvode_{tag}.json"));
@@ -211,6 +214,12 @@ fn run_script(
         return Err(format!("{} failed: {}", o.script.display(), last_line(&String::from_utf8_lossy(&out.stderr))));
     }
     let text = std::fs::read_to_string(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
+    // The script's columns are named like the monolithic run's probes (the shorthand's
+    // quantities); errors are compared by name.
+    let columns: Vec<String> = text.lines().next().unwrap_or("").split(',').map(|c| c.trim().to_string()).collect();
+    if columns.first().map(String::as_str) != Some("time") {
+        return Err(format!("{}: the first column must be `time`", csv.display()));
+    }
     let mut samples = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let v: Vec<f64> = line
@@ -218,9 +227,10 @@ fn run_script(
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .map_err(|e| format!("{} line {}: {e}", csv.display(), i + 1))?;
-        let row: [f64; 8] =
-            v.try_into().map_err(|_| format!("{} line {}: expected 8 columns", csv.display(), i + 1))?;
-        samples.push(row);
+        if v.len() != columns.len() {
+            return Err(format!("{} line {}: expected {} columns", csv.display(), i + 1, columns.len()));
+        }
+        samples.push(v);
     }
     // The rows must be the monolithic runs' sample times k·interval, or no error compares.
     let expected = (end_time / interval).round() as usize + 1;
@@ -233,7 +243,7 @@ fn run_script(
         serde_json::from_str(&std::fs::read_to_string(&summary).map_err(|e| format!("{}: {e}", summary.display()))?)
             .map_err(|e| format!("{}: {e}", summary.display()))?;
     let num = |k: &str| json[k].as_f64().ok_or_else(|| format!("{}: no number `{k}`", summary.display()));
-    Ok((samples, num("cpu_seconds")?, num("joint_stretch")?))
+    Ok((columns, samples, num("cpu_seconds")?, num("joint_stretch")?))
 }
 
 fn last_line(s: &str) -> String {

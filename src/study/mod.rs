@@ -18,7 +18,8 @@ pub mod fmu;
 pub mod full_order;
 pub mod report;
 
-use crate::model::monolithic::{self, RunError};
+use crate::model::monolithic::RunError;
+use crate::model::{Sampler, build_system, general_form};
 use crate::reduction::{self, ReducedBody};
 use crate::scene::{PatchLoad, Scene};
 use nalgebra::DVector;
@@ -94,8 +95,9 @@ pub struct RunSettings {
     pub path: RunPath,
 }
 
-/// The quantities whose errors the study reports, in column order.
-pub const ERROR_QUANTITIES: [&str; 5] = ["slider_position", "midspan_deflection", "elongation", "T_max", "T_mean"];
+/// The history columns of the scene's temperature summaries (its general form's probes),
+/// compared with the full-order FE transient.
+const T_SUMMARY: [&str; 2] = ["rod_T_max", "rod_T_mean"];
 
 /// What one run produced.
 #[derive(Clone, Debug)]
@@ -107,8 +109,10 @@ pub struct RunResult {
     pub cpu_seconds: f64,
     /// Thread CPU time of the reduction of its basis, s.
     pub reduction_seconds: f64,
-    /// Samples ([`monolithic::QUANTITIES`]) at t = kΔ, k = 0..=n.
-    pub samples: Vec<[f64; 8]>,
+    /// The history columns of the samples: `time`, then every probe column.
+    pub columns: Vec<String>,
+    /// Samples (one value per column) at t = kΔ, k = 0..=n.
+    pub samples: Vec<Vec<f64>>,
     /// Nodal temperature rises at the sample times (empty without heat conduction).
     pub temperatures: Vec<DVector<f64>>,
     /// p_T at the last sample (for the static thermal deformation).
@@ -127,9 +131,9 @@ pub struct RunResult {
 /// A run's errors.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunErrors {
-    /// Max-norm error over the run of each [`ERROR_QUANTITIES`] entry, relative to the
-    /// quantity's range in the reference run.
-    pub quantities: [f64; 5],
+    /// Max-norm error over the run of each compared probe column ([`Study::quantities`]),
+    /// relative to the column's range in the reference run.
+    pub quantities: Vec<f64>,
     /// Max over samples and nodes of |ϑ − ϑ_FE|, relative to max |ϑ_FE| (NaN: no heat).
     pub temperature_field_vs_fe: f64,
     /// Max nodal |u − u_FE| of the static thermal deformation at the end of the run,
@@ -160,6 +164,8 @@ pub struct StudyOptions {
     pub fmu: FmuPath,
     /// CVode tolerances the FMU path runs at when it is enabled.
     pub fmu_tolerances: Vec<f64>,
+    /// The probe columns whose errors are reported, by name; empty: every probe column.
+    pub quantities: Vec<String>,
 }
 
 /// Everything a study measured.
@@ -167,6 +173,8 @@ pub struct StudyOptions {
 pub struct Study {
     pub scene: String,
     pub options: StudyOptions,
+    /// The compared probe columns, in report order.
+    pub quantities: Vec<String>,
     /// Every run, reference first.
     pub runs: Vec<RunResult>,
     pub errors: Vec<RunErrors>,
@@ -236,6 +244,7 @@ pub fn sweep(scene: &Scene, quick: bool) -> StudyOptions {
         threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(2),
         fmu: FmuPath::Skip("not requested".into()),
         fmu_tolerances: if quick { vec![1e-3, 1e-5] } else { vec![1e-3, 1e-4, 1e-5, 1e-6] },
+        quantities: Vec::new(),
     }
 }
 
@@ -292,29 +301,43 @@ pub fn run_monolithic(
     }
     let n_samples = (end_time / interval).round() as usize;
     let label = || format!("{} h={}", settings.basis, settings.step);
+    let setup = |m: String| StudyError::Run { settings: label(), source: RunError::Mismatch(m) };
     let t0 = thread_cpu_seconds();
+    // The scene's general form at the run's step, sampled every `per_sample` steps.
     let mut s = scene.clone();
     s.solver.step = settings.step;
-    let model = monolithic::build(&s, rb).map_err(|e| StudyError::Run { settings: label(), source: e })?;
-    let mut solver = monolithic::solver(&s, &model).map_err(|e| StudyError::Run { settings: label(), source: e })?;
+    s.solver.end_time = end_time;
+    let general = general_form(&s, rb)
+        .map_err(|e| StudyError::Run { settings: label(), source: RunError::Mechanism(e) })?
+        .ok_or_else(|| StudyError::Run { settings: label(), source: RunError::NoMechanism(s.name.clone()) })?;
+    let mut rod = rb.clone();
+    rod.name = "rod".into();
+    let model = build_system(&general, std::slice::from_ref(&rod)).map_err(|e| setup(e.to_string()))?;
+    let rod_index = model.body_index("rod").ok_or_else(|| setup("the general form has no rod".into()))?;
+    let mut solver = model.solver().map_err(|e| StudyError::Run { settings: label(), source: RunError::Solver(e) })?;
+    let mut sampler = Sampler::new(model.probes.len());
+    let mut row = Vec::new();
     let thermal = rb.n_t > 0;
-    let mut samples = vec![monolithic::sample(&model, &solver)];
     let field = |p_t: &[f64]| &rb.field.temperature * DVector::from_column_slice(p_t);
+    let mut samples = Vec::with_capacity(n_samples + 1);
     let mut temperatures = Vec::new();
+    model.sample(&mut sampler, &solver, &mut row);
+    samples.push(row.clone());
     if thermal {
-        temperatures.push(field(solver.config(crate::model::ROD).p_t));
+        temperatures.push(field(solver.config(rod_index).p_t));
     }
     for _ in 0..n_samples {
         for _ in 0..per_sample {
             solver.step().map_err(|e| StudyError::Run { settings: label(), source: RunError::Solver(e) })?;
         }
-        samples.push(monolithic::sample(&model, &solver));
+        model.sample(&mut sampler, &solver, &mut row);
+        samples.push(row.clone());
         if thermal {
-            temperatures.push(field(solver.config(crate::model::ROD).p_t));
+            temperatures.push(field(solver.config(rod_index).p_t));
         }
     }
     let cpu_seconds = thread_cpu_seconds() - t0;
-    let final_p_t = solver.config(crate::model::ROD).p_t.to_vec();
+    let final_p_t = solver.config(rod_index).p_t.to_vec();
     let static_deformation =
         if thermal { full_order::reduced_static_deformation(rb, &final_p_t) } else { DVector::zeros(0) };
     Ok(RunResult {
@@ -322,6 +345,7 @@ pub fn run_monolithic(
         n_states: n_states(rb),
         cpu_seconds,
         reduction_seconds: 0.0,
+        columns: model.columns(),
         samples,
         temperatures,
         final_p_t,
@@ -331,60 +355,54 @@ pub fn run_monolithic(
     })
 }
 
-/// The error quantities of one sample: slider x, mid-span deflection (y, z), elongation,
-/// T_max, T_mean.
-fn picks(s: &[f64; 8]) -> ([f64; 5], [f64; 2]) {
-    ([s[2], 0.0, s[5], s[6], s[7]], [s[3], s[4]])
+/// The probe columns a study compares by default: every column but `time`.
+pub fn default_quantities(columns: &[String]) -> Vec<String> {
+    columns.iter().filter(|c| *c != "time").cloned().collect()
 }
 
-/// Errors of `run` against `reference` (same sample times) and the full-order model.
-pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>) -> RunErrors {
-    let mut err = [0.0f64; 5];
-    let mut lo = [f64::INFINITY; 5];
-    let mut hi = [f64::NEG_INFINITY; 5];
-    let mut defl_ref_max = 0.0f64;
-    for (a, b) in run.samples.iter().zip(&reference.samples) {
-        let (qa, da) = picks(a);
-        let (qb, db) = picks(b);
-        for i in [0, 2, 3, 4] {
-            err[i] = err[i].max((qa[i] - qb[i]).abs());
-            lo[i] = lo[i].min(qb[i]);
-            hi[i] = hi[i].max(qb[i]);
-        }
-        err[1] = err[1].max(((da[0] - db[0]).powi(2) + (da[1] - db[1]).powi(2)).sqrt());
-        defl_ref_max = defl_ref_max.max((db[0] * db[0] + db[1] * db[1]).sqrt());
-    }
+/// Errors of `run` against `reference` (same sample times) on the probe columns
+/// `quantities` (by name), and against the full-order model.
+pub fn errors(run: &RunResult, reference: &RunResult, full: Option<&FullOrder>, quantities: &[String]) -> RunErrors {
     // A run that failed (or has other sample times) is not comparable.
     if run.failure.is_some() || run.samples.len() != reference.samples.len() {
-        let inf = [f64::INFINITY; 5];
         return RunErrors {
-            quantities: inf,
+            quantities: vec![f64::INFINITY; quantities.len()],
             temperature_field_vs_fe: f64::INFINITY,
             thermal_deformation_vs_fe: f64::INFINITY,
             t_summary_vs_fe: [f64::INFINITY; 2],
         };
     }
-    let mut quantities = [0.0; 5];
-    for i in 0..5 {
-        let range = if i == 1 { defl_ref_max } else { hi[i] - lo[i] };
-        quantities[i] = if range > 0.0 {
-            err[i] / range
-        } else if err[i] == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-    }
+    let col = |r: &RunResult, name: &str| r.columns.iter().position(|c| c == name);
+    let quantities = quantities
+        .iter()
+        .map(|name| {
+            let (Some(i), Some(j)) = (col(run, name), col(reference, name)) else { return f64::NAN };
+            let (lo, hi) = reference
+                .samples
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| (l.min(r[j]), h.max(r[j])));
+            let err = run.samples.iter().zip(&reference.samples).map(|(a, b)| (a[i] - b[j]).abs()).fold(0.0, f64::max);
+            let range = hi - lo;
+            if range > 0.0 {
+                err / range
+            } else if err == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
     let (mut t_err, mut u_err) = (f64::NAN, f64::NAN);
     let mut t_summary_vs_fe = [f64::NAN; 2];
     if let Some(fo) = full {
         if fo.summaries.len() == run.samples.len() {
-            for (j, col) in [6usize, 7].into_iter().enumerate() {
+            for (j, name) in T_SUMMARY.iter().enumerate() {
+                let Some(c) = col(run, name) else { continue };
                 let (lo, hi) = fo
                     .summaries
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
-                let e = run.samples.iter().zip(&fo.summaries).map(|(a, b)| (a[col] - b[j]).abs()).fold(0.0, f64::max);
+                let e = run.samples.iter().zip(&fo.summaries).map(|(a, b)| (a[c] - b[j]).abs()).fold(0.0, f64::max);
                 t_summary_vs_fe[j] = if hi > lo { e / (hi - lo) } else { e };
             }
         }
@@ -542,8 +560,24 @@ pub fn run(
     if let Some(why) = &reference.failure {
         return Err(StudyError::Setup(format!("the reference run failed: {why}")));
     }
-    let errors = runs.iter().map(|r| errors(r, reference, full.as_ref())).collect();
-    Ok(Study { scene: scene.name.clone(), options: options.clone(), runs, errors, full_order_seconds, fmu_skipped })
+    let quantities =
+        if options.quantities.is_empty() { default_quantities(&reference.columns) } else { options.quantities.clone() };
+    if let Some(q) = quantities.iter().find(|q| !reference.columns.contains(q)) {
+        return Err(StudyError::Setup(format!(
+            "no probe column `{q}` (columns: {})",
+            default_quantities(&reference.columns).join(", ")
+        )));
+    }
+    let errors = runs.iter().map(|r| errors(r, reference, full.as_ref(), &quantities)).collect();
+    Ok(Study {
+        scene: scene.name.clone(),
+        options: options.clone(),
+        quantities,
+        runs,
+        errors,
+        full_order_seconds,
+        fmu_skipped,
+    })
 }
 
 /// The row of a run that did not complete.
@@ -553,6 +587,7 @@ fn failed_run(settings: RunSettings, rb: &ReducedBody, why: String) -> RunResult
         n_states: n_states(rb),
         cpu_seconds: f64::NAN,
         reduction_seconds: 0.0,
+        columns: Vec::new(),
         samples: Vec::new(),
         temperatures: Vec::new(),
         final_p_t: Vec::new(),

@@ -2,13 +2,13 @@
 //! cheapest run within each error budget), and `study.png` / `study.svg` (worst error of
 //! each run against its CPU time, log-log, Pareto front marked).
 
-use super::{ERROR_QUANTITIES, RunErrors, RunPath, RunResult, Study, StudyError};
+use super::{RunErrors, RunPath, RunResult, Study, StudyError};
 use crate::output::plot::{loglog_plot, pareto_front};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The CSV header, in column order.
-pub fn csv_columns() -> Vec<String> {
+/// The CSV header, in column order (`quantities`: the compared probe columns).
+pub fn csv_columns(quantities: &[String]) -> Vec<String> {
     let mut c: Vec<String> = [
         "path",
         "structural_modes",
@@ -24,7 +24,7 @@ pub fn csv_columns() -> Vec<String> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    c.extend(ERROR_QUANTITIES.iter().map(|q| format!("err_{q}")));
+    c.extend(quantities.iter().map(|q| format!("err_{q}")));
     c.push("err_temperature_field_vs_fe".into());
     c.push("err_thermal_deformation_vs_fe".into());
     c.push("err_T_max_vs_fe".into());
@@ -67,7 +67,7 @@ fn csv_row(r: &RunResult, e: &RunErrors) -> String {
 /// Write `study.csv`, `study.md`, `study.png` and `study.svg` into `dir`.
 pub fn write(study: &Study, dir: &Path, command: &str) -> Result<(), StudyError> {
     let io = |e: std::io::Error, p: &Path| StudyError::Output(format!("{}: {e}", p.display()));
-    let mut csv = csv_columns().join(",");
+    let mut csv = csv_columns(&study.quantities).join(",");
     csv.push('\n');
     for (r, e) in study.runs.iter().zip(&study.errors) {
         csv.push_str(&csv_row(r, e));
@@ -89,7 +89,7 @@ pub fn worst_error(e: &RunErrors) -> f64 {
     e.quantities.iter().copied().fold(0.0, f64::max)
 }
 
-/// The plot: one point per run at (CPU time, worst of its five quantity errors), the
+/// The plot: one point per run at (CPU time, worst of its probe errors), the
 /// monolithic runs and the FMU runs as two series, and the Pareto front over all of them.
 /// (Per-quantity errors are in the CSV and the table: plotted together, a front pooled over
 /// quantities would mark the cheapest slider error, not the cheapest run.)
@@ -112,9 +112,9 @@ fn plot(study: &Study, path: &Path) -> Result<(), crate::output::OutputError> {
     let refs: Vec<(&str, &[(f64, f64)])> = series.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
     loglog_plot(
         path,
-        &format!("{}: worst error of the five quantities against CPU time", study.scene),
+        &format!("{}: worst probe error against CPU time", study.scene),
         "CPU time of the run, s",
-        "max-norm error / range (worst of slider, deflection, elongation, T_max, T_mean)",
+        "max-norm error / range (worst over the compared probes)",
         &refs,
         true,
     )
@@ -180,25 +180,21 @@ pub fn markdown(study: &Study, command: &str) -> String {
             );
         }
     }
+    let names: String = study.quantities.iter().map(|q| format!(" {q} |")).collect();
     let _ = writeln!(
         s,
-        "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s | slider | deflection | elongation | T_max | T_mean | T field vs FE | thermal deformation vs FE | T_max vs FE | T_mean vs FE |"
+        "\n| n_f modes / n_T modes / tcm / tim / h | states | CPU s | reduce s |{names} T field vs FE | thermal deformation vs FE | T_max vs FE | T_mean vs FE |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|{}---|---|---|---|", "---|".repeat(study.quantities.len()));
     for (r, e) in study.runs.iter().zip(&study.errors) {
-        let q = &e.quantities;
+        let q: String = e.quantities.iter().map(|v| format!(" {} |", fmt_e(*v))).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {:.2} | {:.2} |{q} {} | {} | {} | {} |",
             settings_label(r),
             r.n_states,
             r.cpu_seconds,
             r.reduction_seconds,
-            fmt_e(q[0]),
-            fmt_e(q[1]),
-            fmt_e(q[2]),
-            fmt_e(q[3]),
-            fmt_e(q[4]),
             fmt_e(e.temperature_field_vs_fe),
             fmt_e(e.thermal_deformation_vs_fe),
             fmt_e(e.t_summary_vs_fe[0]),
@@ -216,7 +212,7 @@ pub fn markdown(study: &Study, command: &str) -> String {
     let pts: Vec<(f64, f64)> =
         study.runs.iter().zip(&study.errors).skip(1).map(|(r, e)| (r.cpu_seconds, worst_error(e))).collect();
     let front = pareto_front(&pts);
-    let _ = writeln!(s, "\nPareto front (worst error over the five quantities against CPU time):\n");
+    let _ = writeln!(s, "\nPareto front (worst error over the compared probes against CPU time):\n");
     for &i in &front {
         let r = &study.runs[i + 1];
         let _ = writeln!(s, "- {} — worst error {}, {:.3} s CPU", settings_label(r), fmt_e(pts[i].1), r.cpu_seconds);
@@ -228,7 +224,7 @@ pub fn markdown(study: &Study, command: &str) -> String {
     let _ = writeln!(s, "| budget | on | pick | error | CPU s | speed-up vs reference | T_max / T_mean vs FE |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for budget in [0.1, 0.01, 0.001] {
-        for (qi, q) in ERROR_QUANTITIES.iter().enumerate() {
+        for (qi, q) in study.quantities.iter().enumerate() {
             let best = study
                 .runs
                 .iter()

@@ -56,7 +56,9 @@ def test_fmu_rows_track_the_monolithic_run_of_the_same_basis(study):
         report = f"FMU rtol {r['rtol']}: {e}\nmonolithic: {m}"
         assert float(r["cpu_seconds"]) > 0.0, report
         assert float(r["joint_stretch"]) > 0.0, report
-        for q in ["err_T_max", "err_T_mean"]:
+        # The study compares every probe column by name (err_<probe>).
+        for q in ["err_rod_T_max", "err_rod_T_mean"]:
             assert abs(e[q] - m[q]) <= 1e-3, report
         assert e["err_slider_position"] <= 2.0 * m["err_slider_position"] + 1e-4, report
-        assert 0.0 < e["err_midspan_deflection"] < 0.05, report
+        for q in ["err_rod_midspan_deflection_y", "err_rod_midspan_deflection_z"]:
+            assert 0.0 < e[q] < 0.05, report

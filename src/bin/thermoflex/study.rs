@@ -30,6 +30,9 @@ pub struct Args {
     /// Leave out the FMU path (the rod FMU under fmpy's CVode).
     #[arg(long)]
     no_fmu: bool,
+    /// The probe columns whose errors are reported, comma-separated (default: every probe).
+    #[arg(long, value_delimiter = ',')]
+    probes: Vec<String>,
 }
 
 /// Stiffness of the FMU loop's spring-damper joints, N/m: `thermoflex check`'s default, at
@@ -46,12 +49,19 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let out = common::out_dir(args.out.as_deref(), &scene)?;
     let mut options = study::sweep(&scene, args.quick);
+    options.quantities = args.probes.clone();
     options.fmu = if args.no_fmu {
         study::FmuPath::Skip("left out (--no-fmu)".into())
     } else {
+        // The study is a development tool run from a source checkout: its script and its
+        // test venv are found there.
+        let checkout = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (venv, script) = (checkout.join("target/pyvenv/bin/python"), checkout.join("examples/study_fmu_cvode.py"));
+        let programs =
+            study::fmu::Programs { python: args.python.as_deref(), python_fallback: Some(&venv), script: &script };
         study::fmu::configure(
             args.scene.as_deref(),
-            args.python.as_deref(),
+            &programs,
             &out.join("fmu_path"),
             options.fmu_tolerances.clone(),
             JOINT_STIFFNESS,
