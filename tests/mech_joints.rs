@@ -123,10 +123,14 @@ fn joint_jacobians_and_biases_match_finite_differences() {
 #[test]
 fn driver_jacobian_time_derivatives_and_bias_match_finite_differences() {
     let mut rng = Rng(12345);
-    for law in [
-        AngleLaw::ConstantSpeed { phi0: 0.4, speed: 7.0 },
-        AngleLaw::Custom(Box::new(|t: f64| (2.0 * t * t + t, 4.0 * t + 1.0, 4.0))),
-    ] {
+    // Rotation drivers, and translation drivers (from a ground point) with the same laws.
+    let cases = [None, Some(Vector3::new(0.1, -0.2, 0.05))].into_iter().flat_map(|slide| {
+        [
+            (AngleLaw::ConstantSpeed { phi0: 0.4, speed: 7.0 }, slide),
+            (AngleLaw::Custom(Box::new(|t: f64| (2.0 * t * t + t, 4.0 * t + 1.0, 4.0))), slide),
+        ]
+    });
+    for (law, slide_from) in cases {
         let mut m = Mechanism::new(Vector3::zeros());
         m.add_body(
             "a",
@@ -135,8 +139,8 @@ fn driver_jacobian_time_derivatives_and_bias_match_finite_differences() {
             DVector::zeros(6),
         )
         .unwrap();
-        m.add_driver(RotationalDriver { body: 0, marker: 1, ground: rng.rot().to_rotation_matrix().into_inner(), law })
-            .unwrap();
+        let ground = rng.rot().to_rotation_matrix().into_inner();
+        m.add_driver(Driver { body: 0, marker: 1, ground, law, slide_from }).unwrap();
         for _ in 0..4 {
             let (ej, ev, ea) = fd_errors(&m, 0.7, &mut rng);
             assert!(ej < 1e-8 && ev < 1e-8 && ea < 1e-6, "driver: J {ej:e}, Φ̇ {ev:e}, Φ̈ {ea:e}");

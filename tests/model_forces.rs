@@ -175,3 +175,56 @@ fn bad_forces_name_the_key() {
         }
     }
 }
+
+/// A translation driver with a signal moves the block along its rail as the signal says,
+/// and its force is what holds the spring: the block moves at constant speed, so the driver
+/// force is the spring's tension k s(t) (a closed form).
+#[test]
+fn translation_driver_follows_its_signal_and_holds_the_spring() {
+    let extra = r#"
+[[drivers]]
+name = "actuator"
+joint = "rail"
+kind = "translation"
+signal = { time = [0.0, 1.0], value = [0.0, 0.05] }
+
+[[forces]]
+name = "spring"
+kind = "spring_damper"
+a = "ground.anchor"
+b = "block.c"
+stiffness = 200.0
+
+[[probes]]
+name = "s"
+kind = "driver_position"
+driver = "actuator"
+
+[[probes]]
+name = "push"
+kind = "driver_force"
+driver = "actuator"
+
+[[probes]]
+name = "tension"
+kind = "spring_tension"
+force = "spring"
+"#;
+    let rec = run(&scene(extra, 1e-3, 1.0));
+    let col = |n: &str| rec.column(n).unwrap();
+    let (t, x, s, push, tension) = (col("time"), col("x"), col("s"), col("push"), col("tension"));
+    let mut worst: [f64; 3] = [0.0; 3];
+    for k in 0..t.len() {
+        worst[0] = worst[0].max((x[k] - (0.6 + 0.05 * t[k])).abs());
+        worst[1] = worst[1].max((s[k] - 0.05 * t[k]).abs());
+        // The spring's free length is the initial distance (0.6 m): tension k s.
+        worst[2] = worst[2].max((push[k] - 200.0 * 0.05 * t[k]).abs().max((tension[k] - push[k]).abs()));
+    }
+    println!(
+        "translation driver: position {:.2e} m, law {:.2e} m, force {:.2e} N off the closed form",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(worst[0] < 1e-9 && worst[1] < 1e-15, "{worst:?}");
+    // The force comes from the multipliers, converged to the Newton tolerance of the scene.
+    assert!(worst[2] < 1e-6 * 10.0, "{worst:?}");
+}

@@ -247,3 +247,29 @@ fn newton_euler_defects(s: &SystemScene) -> (f64, f64) {
     }
     (newton / f_scale, euler / t_scale)
 }
+
+/// A rotation driver's signal equal to its constant speed gives the same run (to Newton's
+/// tolerance).
+#[test]
+fn a_driver_signal_reproduces_the_constant_speed() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE)).unwrap();
+    let signal = text.replace("speed = 10.0", "signal = { time = [0.0, 2.0], value = [0.0, 20.0] }");
+    assert_ne!(signal, text);
+    let parse = |t: &str| match any_from_toml_str(t, "four_bar.toml").unwrap_or_else(|e| panic!("{e}")) {
+        SceneFile::System(s) => s,
+        SceneFile::Single(_) => unreachable!(),
+    };
+    let a = run(&build_system(&parse(&text), &[]).unwrap());
+    let b = run(&build_system(&parse(&signal), &[]).unwrap());
+    let (ra, rb) = (a.column("rocker_angle").unwrap(), b.column("rocker_angle").unwrap());
+    let worst = ra.iter().zip(&rb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    // The two laws agree to round-off; the runs then to Newton's tolerance (measured 3.9e-10).
+    assert!(worst < 1e-8, "rocker angle differs by {worst} rad");
+    // A speed and a signal together, or a signal not starting at 0, are refused.
+    let both = text.replace("speed = 10.0", "speed = 10.0\nsignal = 0.0");
+    let e = any_from_toml_str(&both, "four_bar.toml").unwrap_err().to_string();
+    assert!(e.contains("drivers[0].signal") && e.contains("not both"), "{e}");
+    let late = text.replace("speed = 10.0", "signal = { time = [0.0, 1.0], value = [0.5, 1.0] }");
+    let e = any_from_toml_str(&late, "four_bar.toml").unwrap_err().to_string();
+    assert!(e.contains("drivers[0].signal") && e.contains("starting at 0"), "{e}");
+}

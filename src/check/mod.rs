@@ -261,8 +261,8 @@ impl Ode for Host<'_> {
         for d in mech.drivers() {
             let m = Some(self.marker(d.body, d.marker, y));
             let side = self.side(&Attach::Marker { body: d.body, marker: d.marker }, &m);
-            let ev = driver_row(&side, &d.ground, &d.law, t, self.n_cols);
-            stretch.push(self.penalty(&ev, &[false], &u, &mut g));
+            let ev = driver_row(&side, d, t, self.n_cols);
+            stretch.push(self.penalty(&ev, &[d.slide_from.is_some()], &u, &mut g));
         }
         for f in mech.forces() {
             let (a, b) = f.sides();

@@ -93,7 +93,7 @@ pub struct Joint {
     pub b: Attach,
 }
 
-/// A prescribed angle φ(t) with its first two derivatives.
+/// A prescribed angle (rad) or position (m) φ(t) with its first two derivatives.
 pub enum AngleLaw {
     /// φ = φ₀ + ω t.
     ConstantSpeed { phi0: f64, speed: f64 },
@@ -122,17 +122,25 @@ impl fmt::Debug for AngleLaw {
     }
 }
 
-/// A rotational driver: the angle of marker `marker` of body `body` about the z axis of a
-/// ground frame (rotation `ground`, marker x axis measured from the ground x axis towards
-/// the ground y axis) is φ(t). One equation, Φ = x_m · (y_g cos φ − x_g sin φ) = sin(θ − φ)
-/// for a marker turned by θ about z_g; it is meant for a body whose rotation axis is already
-/// fixed (revolute joint to ground about the same axis).
+/// A driver: one equation prescribing the motion of marker `marker` of body `body` relative
+/// to a ground frame (rotation `ground`) by the law φ(t).
+///
+/// Rotation (`slide_from` `None`): the angle of the marker's x axis about the ground z axis,
+/// measured from the ground x axis towards the ground y axis, is φ(t). One equation,
+/// Φ = x_m · (y_g cos φ − x_g sin φ) = sin(θ − φ) for a marker turned by θ about z_g; it is
+/// meant for a body whose rotation axis is already fixed (revolute joint to ground about the
+/// same axis).
+///
+/// Translation (`slide_from` the ground point o): the marker's position along the ground z
+/// axis is φ(t), Φ = z_g · (p_m − o) − φ(t), m; meant for a body already on a prismatic
+/// joint to ground along z_g.
 #[derive(Debug)]
-pub struct RotationalDriver {
+pub struct Driver {
     pub body: usize,
     pub marker: usize,
     pub ground: Matrix3<f64>,
     pub law: AngleLaw,
+    pub slide_from: Option<Vector3<f64>>,
 }
 
 /// Kinematics of one side of a joint, global frame, borrowing the marker's Jacobians.
@@ -213,10 +221,10 @@ pub fn joint_rows(kind: &JointKind, a: &JointSide, b: &JointSide, n_cols: usize)
     ev
 }
 
-/// The equation of a rotational driver of the marker side `m` (see [`RotationalDriver`]).
-pub fn driver_row(m: &JointSide, ground: &Matrix3<f64>, law: &AngleLaw, t: f64, n_cols: usize) -> ConstraintEval {
+/// The equation of driver `d` with its marker side `m` (see [`Driver`]).
+pub fn driver_row(m: &JointSide, d: &Driver, t: f64, n_cols: usize) -> ConstraintEval {
     let mut ev = empty_eval(1, n_cols);
-    Rows { ev: &mut ev, row: 0 }.driver(&m.kin(), ground, law, t);
+    Rows { ev: &mut ev, row: 0 }.driver(&m.kin(), d, t);
     ev
 }
 
@@ -339,8 +347,25 @@ impl Rows<'_> {
         }
     }
 
-    /// The driver equation Φ = e · c(t), e = x axis of the marker, c = y_g cos φ − x_g sin φ.
-    pub fn driver(&mut self, km: &Kin, ground: &Matrix3<f64>, law: &AngleLaw, t: f64) {
+    /// The driver's equation (see [`Driver`]).
+    pub fn driver(&mut self, km: &Kin, d: &Driver, t: f64) {
+        match d.slide_from {
+            None => self.rotation_driver(km, &d.ground, &d.law, t),
+            Some(o) => self.translation_driver(km, &d.ground, &o, &d.law, t),
+        }
+    }
+
+    /// Φ = z_g · (p_m − o) − s(t): Φ̇ = z_g · v_m − ṡ, Φ̈ = z_g · (a_m) − s̈.
+    fn translation_driver(&mut self, km: &Kin, ground: &Matrix3<f64>, o: &Vector3<f64>, law: &AngleLaw, t: f64) {
+        let (s, s_d, s_dd) = law.eval(t);
+        let z: Vector3<f64> = ground.column(2).into();
+        self.add_jac(km, false, &z, 1.0);
+        self.finish(z.dot(&(km.p - o)) - s, -s_d, z.dot(&km.bias_v) - s_dd);
+    }
+
+    /// The rotation driver's equation Φ = e · c(t), e = x axis of the marker,
+    /// c = y_g cos φ − x_g sin φ.
+    fn rotation_driver(&mut self, km: &Kin, ground: &Matrix3<f64>, law: &AngleLaw, t: f64) {
         let (phi, phi_d, phi_dd) = law.eval(t);
         let (s, c) = phi.sin_cos();
         let xg: Vector3<f64> = ground.column(0).into();

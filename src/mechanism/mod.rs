@@ -15,7 +15,7 @@ mod thermal;
 
 pub use forces::{Force, LoadLaw};
 pub use joints::{
-    AngleLaw, Attach, ConstraintEval, Frame, Joint, JointKind, JointSide, RotationalDriver, driver_row, joint_rows,
+    AngleLaw, Attach, ConstraintEval, Driver, Frame, Joint, JointKind, JointSide, driver_row, joint_rows,
 };
 pub use thermal::FirstOrder;
 
@@ -107,7 +107,7 @@ pub struct Dynamics {
 pub struct Mechanism {
     bodies: Vec<BodyEntry>,
     joints: Vec<Joint>,
-    drivers: Vec<RotationalDriver>,
+    drivers: Vec<Driver>,
     forces: Vec<Force>,
     /// Gravitational acceleration, global, m/s².
     pub gravity: Vector3<f64>,
@@ -254,7 +254,7 @@ impl Mechanism {
     }
 
     /// Add a rotational driver; returns its index.
-    pub fn add_driver(&mut self, driver: RotationalDriver) -> Result<usize, MechanismError> {
+    pub fn add_driver(&mut self, driver: Driver) -> Result<usize, MechanismError> {
         let what = format!("driver {}", self.drivers.len());
         self.check_attach(&Attach::Marker { body: driver.body, marker: driver.marker }, &what)?;
         self.check_attach(&Attach::Ground(Frame { position: Vector3::zeros(), rotation: driver.ground }), &what)?;
@@ -285,7 +285,7 @@ impl Mechanism {
     }
 
     /// The drivers, in order.
-    pub fn drivers(&self) -> &[RotationalDriver] {
+    pub fn drivers(&self) -> &[Driver] {
         &self.drivers
     }
 
@@ -632,7 +632,7 @@ impl Mechanism {
         }
         for d in &self.drivers {
             let km = kin(self, &Attach::Marker { body: d.body, marker: d.marker }, slots.next().expect("workspace"));
-            rows.driver(&km, &d.ground, &d.law, t);
+            rows.driver(&km, d, t);
         }
     }
 

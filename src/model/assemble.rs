@@ -9,14 +9,14 @@
 //! placement the user gives; the remaining position error is projected away.
 
 use super::monolithic::ScheduledThermal;
-use super::probe::Statistic;
+use super::probe::{DriverLaw, Statistic};
 use super::{BodyEntry, BodyKind, DriverInfo, Model, Point, Probe, ProbeKind, Reaction, RunSettings};
 use crate::body::{Body, FlexibleBody, FramedMarkers, RigidBody};
-use crate::mechanism::{AngleLaw, Attach, Force, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
+use crate::mechanism::{AngleLaw, Attach, Driver, Force, Frame, JointKind, Mechanism, MechanismError, Pose};
 use crate::reduction::ReducedBody;
 use crate::scene::{
-    AxisRef, BodyKindName, Component, ForceItem, ForceKindName, JointKindName, LoadAxes, ProbeItem, ProbeKindName,
-    Signal, SystemScene, split_marker_ref,
+    AxisRef, BodyKindName, Component, DriverKindName, ForceItem, ForceKindName, JointKindName, LoadAxes, ProbeItem,
+    ProbeKindName, Signal, SystemScene, split_marker_ref,
 };
 use nalgebra::{DVector, Matrix3, Unit, UnitQuaternion, Vector3};
 
@@ -232,21 +232,31 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
         let Some((body, marker)) = on_body else {
             return Err(bad(format!("{key}: joint `{}` has no body side", d.joint)));
         };
-        mechanism.add_driver(RotationalDriver {
+        let law = match (&d.speed, &d.signal) {
+            (Some(w), _) => DriverLaw::Speed(*w),
+            (None, Some(sig)) => DriverLaw::Signal(sig.clone()),
+            (None, None) => return Err(bad(format!("{key}: no speed and no signal"))),
+        };
+        let translation = d.kind == DriverKindName::Translation;
+        // A translation is measured from the marker's position at t = 0.
+        let slide_from = if translation {
+            // The joint-side marker is a copy of a named one.
+            let item = &s.bodies[body];
+            let named = item.marker_names();
+            let base = if marker < named.len() { marker } else { marker_frames[body][marker - named.len()].0 };
+            Some(attachment(s, reduced, &placement, &key, &format!("{}.{}", item.name, named[base]))?.1)
+        } else {
+            None
+        };
+        let l = law.clone();
+        mechanism.add_driver(Driver {
             body,
             marker,
             ground,
-            law: AngleLaw::ConstantSpeed { phi0: 0.0, speed: d.speed },
+            law: AngleLaw::Custom(Box::new(move |t| l.eval(t))),
+            slide_from,
         })?;
-        drivers.push(DriverInfo {
-            name: d.name.clone(),
-            row: joint_rows + i,
-            body,
-            marker,
-            ground,
-            phi0: 0.0,
-            speed: d.speed,
-        });
+        drivers.push(DriverInfo { name: d.name.clone(), row: joint_rows + i, body, marker, ground, translation, law });
     }
     mechanism.make_consistent(1e-12 * extent)?;
 
@@ -441,8 +451,8 @@ fn probe(cx: &Resolve, i: usize, p: &ProbeItem) -> Result<ProbeKind, ModelError>
                 reference: reference.normalize(),
             }
         }
-        ProbeKindName::DriverAngle => ProbeKind::DriverAngle { driver: driver()? },
-        ProbeKindName::DriverTorque => ProbeKind::DriverTorque { driver: driver()? },
+        ProbeKindName::DriverAngle | ProbeKindName::DriverPosition => ProbeKind::DriverAngle { driver: driver()? },
+        ProbeKindName::DriverTorque | ProbeKindName::DriverForce => ProbeKind::DriverTorque { driver: driver()? },
         ProbeKindName::DriverPower => ProbeKind::DriverPower { driver: driver()? },
         ProbeKindName::KineticEnergy => ProbeKind::KineticEnergy {
             body: match &p.body {

@@ -16,7 +16,7 @@ mod slider_crank;
 
 pub use assemble::{ModelError, build_system};
 pub use bodies::{BodyOrigin, BodyProgress, load_bodies};
-pub use probe::{DriverInfo, Point, Probe, ProbeKind, ProbeState, Reaction, Sampler, Statistic};
+pub use probe::{DriverInfo, DriverLaw, Point, Probe, ProbeKind, ProbeState, Reaction, Sampler, Statistic};
 pub use run::{Flow, Observer, Recorder, RunReport, simulate};
 pub use slider_crank::{CRANK, ROD, SLIDER, general_form, slider_crank};
 

@@ -27,9 +27,10 @@ pub enum ProbeKind {
     DirectionAngle { from: Point, to: Point, axis: Vector3<f64>, reference: Vector3<f64> },
     /// |to − from|, m.
     Distance { from: Point, to: Point },
-    /// The prescribed angle of driver `driver` (rad), as the driver's law gives it.
+    /// The prescribed angle (rad) or displacement (m) of driver `driver`, as its law gives it.
     DriverAngle { driver: usize },
-    /// Torque the rotation driver `driver` applies about its axis, N m.
+    /// Torque the rotation driver `driver` applies about its axis, N m (force along its axis
+    /// for a translation driver, N).
     DriverTorque { driver: usize },
     /// Power the driver puts into the system, W.
     DriverPower { driver: usize },
@@ -204,13 +205,33 @@ pub struct DriverInfo {
     pub name: String,
     /// Its row in the constraint vector (after every joint's rows).
     pub row: usize,
-    /// Body and marker it turns, and the ground frame it turns about.
+    /// Body and marker it moves, and the ground frame it moves in.
     pub body: usize,
     pub marker: usize,
     pub ground: Matrix3<f64>,
-    /// φ(t) = φ₀ + speed t.
-    pub phi0: f64,
-    pub speed: f64,
+    /// Whether it prescribes a translation (along z_g) rather than a rotation (about z_g).
+    pub translation: bool,
+    /// The prescribed angle (rad) or displacement (m) over time.
+    pub law: DriverLaw,
+}
+
+/// A driver's prescribed value φ(t) from its value at t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DriverLaw {
+    /// φ = speed · t.
+    Speed(f64),
+    /// φ = signal(t) (starting at 0); φ̇ the table's slope, φ̈ = 0 between its points.
+    Signal(crate::scene::Signal),
+}
+
+impl DriverLaw {
+    /// (φ, φ̇, φ̈) at t.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        match self {
+            DriverLaw::Speed(w) => (w * t, *w, 0.0),
+            DriverLaw::Signal(s) => (s.at(t), s.slope(t), 0.0),
+        }
+    }
 }
 
 /// The probes' evaluation state: the previous angles, for unwrapping.
@@ -258,14 +279,11 @@ impl Sampler {
                     row.push(a);
                 }
                 ProbeKind::Distance { from, to } => row.push((point(to).0 - point(from).0).norm()),
-                ProbeKind::DriverAngle { driver } => {
-                    let d = &cx.drivers[*driver];
-                    row.push(d.phi0 + d.speed * s.time());
-                }
+                ProbeKind::DriverAngle { driver } => row.push(cx.drivers[*driver].law.eval(s.time()).0),
                 ProbeKind::DriverTorque { driver } => row.push(driver_torque(&cx.drivers[*driver], s)),
                 ProbeKind::DriverPower { driver } => {
                     let d = &cx.drivers[*driver];
-                    row.push(driver_torque(d, s) * d.speed);
+                    row.push(driver_torque(d, s) * d.law.eval(s.time()).1);
                 }
                 ProbeKind::KineticEnergy { body } => {
                     let v = s.velocities();
@@ -330,16 +348,22 @@ impl Sampler {
     }
 }
 
-/// The torque about the driver's axis that its constraint force applies to the body.
+/// The torque about the driver's axis (or, for a translation driver, the force along it)
+/// that its constraint force applies to the body.
+///
+/// Translation: the row is J_d = z_gᵀ jac_v, so the force on the marker is −λ_d z_g.
 ///
 /// With M v̇ + Jᵀ λ = h the constraint force is −J_dᵀ λ_d; the driver row is
 /// J_d = (e × c)ᵀ J_ω (docs/theory.md, "Joints"), so the torque vector is −λ_d (e × c) and
 /// its component along the axis z_g is −λ_d e · (c × z_g) = −λ_d e · (x_g cos φ + y_g sin φ).
 fn driver_torque(d: &DriverInfo, s: &dyn ProbeState) -> f64 {
     let Some(lambda) = s.multipliers().map(|l| l[d.row]) else { return f64::NAN };
+    if d.translation {
+        return -lambda;
+    }
     let m = s.mechanism().body(d.body).marker(d.marker, &s.config(d.body));
     let e: Vector3<f64> = m.rotation.column(0).into();
-    let phi = d.phi0 + d.speed * s.time();
+    let phi = d.law.eval(s.time()).0;
     let xg: Vector3<f64> = d.ground.column(0).into();
     let yg: Vector3<f64> = d.ground.column(1).into();
     -lambda * e.dot(&(xg * phi.cos() + yg * phi.sin()))

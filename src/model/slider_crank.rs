@@ -13,7 +13,7 @@
 
 use super::monolithic::QUANTITIES;
 use crate::body::{Body, Config, RigidBody};
-use crate::mechanism::{AngleLaw, Attach, Frame, JointKind, Mechanism, MechanismError, Pose, RotationalDriver};
+use crate::mechanism::{AngleLaw, Attach, Driver, Frame, JointKind, Mechanism, MechanismError, Pose};
 use crate::reduction::ReducedBody;
 use crate::scene::{
     AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, GroundSpec, JointItem, JointKindName,
@@ -126,11 +126,12 @@ pub fn slider_crank(
     mech.add_joint(JointKind::Spherical, mk(CRANK, 1), mk(ROD, 0))?;
     mech.add_joint(JointKind::Universal { axis_a: Vector3::y(), axis_b: Vector3::z() }, mk(ROD, 1), mk(SLIDER, 1))?;
     mech.add_joint(JointKind::Prismatic, Attach::Ground(rail), mk(SLIDER, 0))?;
-    mech.add_driver(RotationalDriver {
+    mech.add_driver(Driver {
         body: CRANK,
         marker: 0,
         ground: bearing.rotation,
         law: AngleLaw::ConstantSpeed { phi0: 0.0, speed: omega },
+        slide_from: None,
     })?;
     mech.make_consistent(1e-13 * l.max(1.0))?;
     Ok(mech)
@@ -288,7 +289,8 @@ pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScen
             name: "motor".into(),
             joint: "crank_bearing".into(),
             kind: DriverKindName::Rotation,
-            speed: omega,
+            speed: Some(omega),
+            signal: None,
         }],
         forces: Vec::new(),
         probes,

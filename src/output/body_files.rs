@@ -6,7 +6,7 @@
 use super::contour::{ContourPanel, Projection, temperature_contours};
 use super::vtk::{self, CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid};
 use crate::body::FlexibleBody;
-use crate::model::{Flow, Model, Observer, RunReport};
+use crate::model::{DriverInfo, DriverLaw, Flow, Model, Observer, RunReport};
 use crate::solver::GeneralizedAlpha;
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::{Path, PathBuf};
@@ -99,8 +99,8 @@ struct Snapshot {
     lines: Vec<Vec<[f64; 3]>>,
 }
 
-/// Temperature contours of every heated flexible body at four instants: with a rotation
-/// driver, its angles 0, π/2, π, 3π/2 in the last full revolution of the run (the first, if
+/// Temperature contours of every heated flexible body at four instants: with a constant-speed
+/// rotation driver, its angles 0, π/2, π, 3π/2 in the last full revolution of the run (the first, if
 /// the run is shorter); otherwise a quarter, half, three quarters and the end of the run.
 /// The other bodies are drawn as lines through their markers.
 pub struct TemperatureContours {
@@ -132,8 +132,8 @@ impl Observer for TemperatureContours {
     fn on_start(&mut self, model: &Model, _: &[String], _: &[&str]) -> Result<(), String> {
         let end = model.settings.end_time;
         self.times = match model.drivers.first() {
-            Some(d) if d.speed != 0.0 => {
-                let w = d.speed.abs();
+            Some(DriverInfo { translation: false, law: DriverLaw::Speed(w), .. }) if *w != 0.0 => {
+                let w = w.abs();
                 let revolutions = ((w * end - 1.5 * std::f64::consts::PI) / TAU).floor().max(0.0);
                 let names = ["φ = 0", "φ = π/2", "φ = π", "φ = 3π/2"];
                 (0..4)

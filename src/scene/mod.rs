@@ -266,6 +266,25 @@ impl Signal {
     }
 }
 
+impl Signal {
+    /// Rate dφ/dt at `t`: zero for a constant, the table's slope (right-hand at its points,
+    /// zero outside its range).
+    pub fn slope(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(_) => 0.0,
+            Signal::Table { time, value } => {
+                let n = time.len().min(value.len());
+                for k in 1..n {
+                    if t >= time[k - 1] && t < time[k] {
+                        return (value[k] - value[k - 1]) / (time[k] - time[k - 1]);
+                    }
+                }
+                0.0
+            }
+        }
+    }
+}
+
 impl<'de> Deserialize<'de> for Signal {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         d.deserialize_any(SignalVisitor)

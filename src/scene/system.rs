@@ -227,13 +227,21 @@ pub struct JointItem {
 #[serde(deny_unknown_fields)]
 pub struct DriverItem {
     pub name: String,
-    /// The joint whose relative motion is prescribed (a revolute joint to the ground).
+    /// The joint whose relative motion is prescribed: a revolute joint to the ground
+    /// (`rotation`) or a prismatic one (`translation`).
     pub joint: String,
     /// What is prescribed: `rotation` (the angle about the joint axis from its value at
-    /// t = 0).
+    /// t = 0, rad) or `translation` (the displacement along the joint axis from its position
+    /// at t = 0, m).
     pub kind: DriverKindName,
-    /// Constant rate, rad/s.
-    pub speed: f64,
+    /// Constant rate, rad/s or m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Or a signal of the angle (rad) or displacement (m) over time, starting at 0: a
+    /// piecewise-linear table is followed with its slope as the rate (a kink is a jump of
+    /// the rate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal: Option<Signal>,
 }
 
 /// What a driver prescribes.
@@ -241,6 +249,7 @@ pub struct DriverItem {
 #[serde(rename_all = "snake_case")]
 pub enum DriverKindName {
     Rotation,
+    Translation,
 }
 
 /// An applied force element.
@@ -364,8 +373,12 @@ pub enum ProbeKindName {
     Distance,
     /// The angle a rotation driver prescribes (rad, from its value at t = 0).
     DriverAngle,
+    /// The displacement a translation driver prescribes (m, from its position at t = 0).
+    DriverPosition,
     /// Torque a rotation driver applies about its axis, N m.
     DriverTorque,
+    /// Force a translation driver applies along its axis, N.
+    DriverForce,
     /// Power a driver puts into the system, W.
     DriverPower,
     /// Kinetic energy of a body or of the system, J.
@@ -781,19 +794,40 @@ impl super::validate::Checker {
 
     fn driver_item(&mut self, s: &SystemScene, key: &str, d: &DriverItem) {
         self.item_name(&format!("{key}.name"), &d.name);
-        self.finite(&format!("{key}.speed"), d.speed, "rad/s");
+        let unit = if d.kind == DriverKindName::Rotation { "rad/s" } else { "m/s" };
+        match (d.speed, &d.signal) {
+            (Some(v), None) => {
+                self.finite(&format!("{key}.speed"), v, unit);
+            }
+            (None, Some(sig)) => {
+                self.finite_signal(&format!("{key}.signal"), sig, if unit == "m/s" { "m" } else { "rad" });
+                let v0 = sig.at(0.0);
+                if v0.is_finite() && v0 != 0.0 {
+                    self.fail(
+                        format!("{key}.signal"),
+                        format!("expected a signal starting at 0 (it is measured from the configuration at t = 0), got {v0} at t = 0"),
+                    );
+                }
+            }
+            (Some(_), Some(_)) => self.fail(format!("{key}.signal"), "give either `speed` or `signal`, not both"),
+            (None, None) => self.fail(format!("{key}.speed"), "a driver needs `speed` (a constant rate) or `signal`"),
+        }
+        let (needed, name) = match d.kind {
+            DriverKindName::Rotation => (JointKindName::Revolute, "rotation"),
+            DriverKindName::Translation => (JointKindName::Prismatic, "translation"),
+        };
         match s.joints.iter().find(|j| j.name == d.joint) {
             None => {
                 let names = s.joints.iter().map(|j| j.name.clone());
                 self.fail(format!("{key}.joint"), format!("no joint `{}` (joints: {})", d.joint, list(names)));
             }
-            Some(j) if j.kind != JointKindName::Revolute => self.fail(
+            Some(j) if j.kind != needed => self.fail(
                 format!("{key}.joint"),
-                format!("a rotation driver needs a revolute joint, but `{}` is {}", j.name, j.kind.as_str()),
+                format!("a {name} driver needs a {} joint, but `{}` is {}", needed.as_str(), j.name, j.kind.as_str()),
             ),
             Some(j) if !j.a.starts_with("ground.") && !j.b.starts_with("ground.") => self.fail(
                 format!("{key}.joint"),
-                format!("a rotation driver needs a joint to the ground, but `{}` joins two bodies", j.name),
+                format!("a {name} driver needs a joint to the ground, but `{}` joins two bodies", j.name),
             ),
             Some(_) => {}
         }
@@ -837,11 +871,31 @@ impl super::validate::Checker {
                 }
                 if p.kind == K::DirectionAngle { &["from", "to", "axis", "reference"] } else { &["from", "to"] }
             }
-            K::DriverAngle | K::DriverTorque | K::DriverPower => {
+            K::DriverAngle | K::DriverPosition | K::DriverTorque | K::DriverForce | K::DriverPower => {
                 if let Some(d) = need(self, "driver", &p.driver) {
-                    if !s.drivers.iter().any(|x| x.name == d) {
-                        let names = s.drivers.iter().map(|x| x.name.clone());
-                        self.fail(format!("{key}.driver"), format!("no driver `{d}` (drivers: {})", list(names)));
+                    match s.drivers.iter().find(|x| x.name == d) {
+                        None => {
+                            let names = s.drivers.iter().map(|x| x.name.clone());
+                            self.fail(format!("{key}.driver"), format!("no driver `{d}` (drivers: {})", list(names)));
+                        }
+                        Some(x) => {
+                            let rotation = x.kind == DriverKindName::Rotation;
+                            let wrong = match p.kind {
+                                K::DriverAngle | K::DriverTorque => !rotation,
+                                K::DriverPosition | K::DriverForce => rotation,
+                                _ => false,
+                            };
+                            if wrong {
+                                let what = if rotation { "rotation" } else { "translation" };
+                                self.fail(
+                                    format!("{key}.driver"),
+                                    format!(
+                                        "`{d}` is a {what} driver; a `{}` probe reads the other kind",
+                                        kind_name(p.kind)
+                                    ),
+                                );
+                            }
+                        }
                     }
                 }
                 &["driver"]
@@ -1056,7 +1110,9 @@ pub fn kind_name(k: ProbeKindName) -> &'static str {
         ProbeKindName::DirectionAngle => "direction_angle",
         ProbeKindName::Distance => "distance",
         ProbeKindName::DriverAngle => "driver_angle",
+        ProbeKindName::DriverPosition => "driver_position",
         ProbeKindName::DriverTorque => "driver_torque",
+        ProbeKindName::DriverForce => "driver_force",
         ProbeKindName::DriverPower => "driver_power",
         ProbeKindName::KineticEnergy => "kinetic_energy",
         ProbeKindName::ConstraintResidual => "constraint_residual",
