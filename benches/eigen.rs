@@ -87,7 +87,6 @@ fn rod_sized_body() -> thermoflex::reduction::ReducedBody {
         k_tt: fill(n_t, n_t),
         interfaces: vec![],
         patches: vec![],
-        probe: PointRows { position: [0.0; 3], translation: fill(3, n_p) },
         field: FieldRows {
             nodes: vec![[0.0; 3]; nodes],
             cells: (0..nodes / 4).map(|e| (12u8, (e..e + 8).collect())).collect(),

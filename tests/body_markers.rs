@@ -7,7 +7,6 @@ use crate::body_common;
 use body_common::*;
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use thermoflex::body::{Body, Config, FlexibleBody};
-use thermoflex::reduction::PointRows;
 
 /// A configuration on the curve R + εṘ + ½ε²R̈, A exp(εω̄ + ½ε²ω̄̇), p_f + εṗ_f + ½ε²p̈_f
 /// (p_T fixed): at ε = 0 it has velocity v and acceleration v̇ (the body angular
@@ -179,7 +178,12 @@ fn output_helpers_match_hand_computed_values() {
     s.rb.interfaces[0].translation = rows(&[]);
     s.rb.interfaces[1].position = [0.3, 0.0, 0.0];
     s.rb.interfaces[1].translation = rows(&[(0, 1, 1.0), (1, 1, 2.0), (0, 3, 0.5)]);
-    s.rb.probe = PointRows { position: [0.15, 0.0, 0.0], translation: rows(&[(1, 0, 1.0), (2, 0, 0.5)]) };
+    // The mid-span point is the field node at (0.15, 0, 0) (the synthetic body has no
+    // cells, so the node nearest to half-way between the interfaces).
+    s.rb.field.nodes[0] = [0.15, 0.0, 0.0];
+    s.rb.field.displacement.rows_mut(0, 3).copy_from(&rows(&[(1, 0, 1.0), (2, 0, 0.5)]));
+    s.x[0] = s.rb.field.nodes[0];
+    s.phi.rows_mut(0, 3).copy_from(&s.rb.field.displacement.rows(0, 3));
     let body = FlexibleBody::new(&s.rb);
     let st = State {
         r: Vector3::new(1.0, 2.0, 3.0),

@@ -238,10 +238,10 @@ fn full_static_deformation(s: &Setup, theta: &DVector<f64>, rod_rot: &Matrix3<f6
     let u1 = Vector3::new(w[m0 + 6], w[m0 + 7], w[m0 + 8]);
     let chord = masters[1] - masters[0];
     let e = chord.normalize();
-    // Mid-span probe: the node the reduced body uses.
-    let xp = Vector3::from(s.rb.probe.position);
+    // Mid-span: half-way between the masters, which is a node of this mesh.
+    let xp = 0.5 * (masters[0] + masters[1]);
     let ip = (0..n).min_by(|&a, &b| (nodes[a] - xp).norm().total_cmp(&(nodes[b] - xp).norm())).unwrap();
-    assert!((nodes[ip] - xp).norm() < 1e-12, "probe is a node");
+    assert!((nodes[ip] - xp).norm() < 1e-9, "the mid-span point is a node");
     let xi = (xp - masters[0]).dot(&chord) / chord.norm_squared();
     let d = u_of(ip) - ((1.0 - xi) * u0 + xi * u1);
     // Linearised about the rest pose: the rigid rotation left by the supports drops out of

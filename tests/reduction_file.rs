@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::path::PathBuf;
 use thermoflex::reduction::file::{self, FORMAT_VERSION, FileError, HEADER_LEN};
-use thermoflex::reduction::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody};
+use thermoflex::reduction::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, ReducedBody};
 use thermoflex::scene::{Effects, Material};
 
 /// Deterministic, irregular values (so a swapped index or field would show).
@@ -90,7 +90,6 @@ fn body() -> ReducedBody {
                 area: 1e-6,
             },
         ],
-        probe: PointRows { position: [0.05, 0.01, 0.005], translation: fill(3, n_p, 10.0) },
         field: FieldRows {
             nodes: nodes.clone(),
             cells: vec![(10, vec![0, 1, 2, 4]), (10, vec![0, 2, 3, 4])],

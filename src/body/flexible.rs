@@ -10,7 +10,7 @@
 
 use super::{Body, Config, Marker};
 use crate::kernels;
-use crate::reduction::{FieldRows, PointRows, ReducedBody};
+use crate::reduction::{FieldRows, ReducedBody};
 use crate::scene::Effects;
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 
@@ -106,7 +106,9 @@ pub struct FlexibleBody {
     interfaces: Vec<Interface>,
     /// rb.n_f: where the thermal columns start in the probe and field rows.
     n_f_rb: usize,
-    probe: PointRows,
+    /// The mid-span point: half-way between the first two interface masters (in the element
+    /// that contains it, else the nearest node); `None` with fewer than two interfaces.
+    midspan: Option<BodyPoint>,
     field: FieldRows,
     t_ref: f64,
     /// Total heat capacity m c, J/K.
@@ -207,9 +209,6 @@ impl FlexibleBody {
                 r_t: it.rotation.select_columns(&cols_t),
             });
         }
-        if rb.probe.translation.shape() != (3, n_p) {
-            return Err(bad(format!("probe rows are not 3 × {n_p}")));
-        }
         let nn = rb.field.nodes.len();
         if rb.field.displacement.shape() != (3 * nn, n_p)
             || rb.field.temperature.shape() != (nn, rb.n_t)
@@ -218,7 +217,7 @@ impl FlexibleBody {
             return Err(bad(format!("field rows do not match {nn} nodes and {n_p} coordinates")));
         }
 
-        Ok(FlexibleBody {
+        let mut body = FlexibleBody {
             name: rb.name.clone(),
             effects: ef,
             n_f,
@@ -238,12 +237,17 @@ impl FlexibleBody {
             k_ft: (disp_t && n_f > 0).then(|| rb.k_ft.clone()),
             interfaces,
             n_f_rb: rb.n_f,
-            probe: rb.probe.clone(),
+            midspan: None,
             field: rb.field.clone(),
             t_ref: rb.material.reference_temperature,
             heat_capacity: inv.mass * rb.material.specific_heat,
             k_tt_strain: (disp_t && rb.k_tt_strain.shape() == (rb.n_t, rb.n_t)).then(|| rb.k_tt_strain.clone()),
-        })
+        };
+        if body.interfaces.len() >= 2 {
+            let mid = 0.5 * (body.interfaces[0].x + body.interfaces[1].x);
+            body.midspan = Some(body.point_or_nearest_node(mid.into()));
+        }
+        Ok(body)
     }
 
     /// The body's name.
@@ -486,32 +490,18 @@ impl FlexibleBody {
         mk.jac_v.transpose() * force_global + mk.jac_w.transpose() * moment_global
     }
 
-    /// Body-frame displacement of a point with rows `rows` (3 × n_p over (p_f, p_T)).
-    fn point_displacement(&self, rows: &DMatrix<f64>, p_f: &[f64], p_t: &[f64]) -> Vector3<f64> {
-        let mut d = rows_times(&rows.columns(0, self.n_f).into_owned(), p_f);
-        if self.disp_t {
-            d += rows_times(&rows.columns(self.n_f_rb, self.n_t).into_owned(), p_t);
-        }
-        d
-    }
-
-    /// Mid-span deflection: the probe's displacement relative to the chord through the
-    /// first two interface masters (linear interpolation of their displacements at the
-    /// probe's undeformed position along the chord), body y and z, m. Zero when the body
-    /// has fewer than two interfaces.
+    /// Mid-span deflection: the displacement of the point half-way between the first two
+    /// interface masters relative to the chord through them (see
+    /// [`FlexibleBody::chord_deflection`]), body y and z, m. Zero when the body has fewer
+    /// than two interfaces.
     pub fn midspan_deflection(&self, c: &Config) -> [f64; 2] {
-        if self.interfaces.len() < 2 {
-            return [0.0; 2];
+        match &self.midspan {
+            Some(p) => {
+                let d = self.chord_deflection(p, 0, 1, c);
+                [d[1], d[2]]
+            }
+            None => [0.0; 2],
         }
-        let (x0, x1) = (self.interfaces[0].x, self.interfaces[1].x);
-        let (u0, _) = self.interface_deformed(0, c.p_f, c.p_t);
-        let (u1, _) = self.interface_deformed(1, c.p_f, c.p_t);
-        let xp = Vector3::from(self.probe.position);
-        let chord = x1 - x0;
-        let xi = (xp - x0).dot(&chord) / chord.norm_squared();
-        let dp = self.point_displacement(&self.probe.translation, c.p_f, c.p_t);
-        let d = dp - ((1.0 - xi) * (u0 - x0) + xi * (u1 - x1));
-        [d[1], d[2]]
     }
 
     /// Change of the distance between the first two interface masters, m (0 with fewer

@@ -252,8 +252,10 @@ pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScen
         joint: None,
     };
     let rod_probe = |name: &str, kind| ProbeItem { body: Some("rod".into()), ..probe(name, kind) };
-    // The reduced body's mid-span node, its round-off off the axis (1e-20 m) set to zero.
-    let point = rb.probe.position.map(|x| if x.abs() < 1e-12 * l { 0.0 } else { x });
+    // Half-way between the rod's joints, to ten significant digits (round-off of the
+    // generated mesh's masters, 1e-17 m, is not part of a scene's value).
+    let snap = |x: f64| if x.abs() < 1e-12 * l { 0.0 } else { format!("{x:.9e}").parse().unwrap_or(x) };
+    let point: [f64; 3] = (0.5 * (x0 + x1)).map(snap).into();
     let midspan = |name: &str, c| ProbeItem {
         point: Some(point),
         component: Some(c),

@@ -16,7 +16,7 @@
 
 use super::eigen::{self, EigenOptions, EigenProgress};
 use super::linalg::{self, Cholesky};
-use super::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody};
+use super::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, ReducedBody};
 use crate::fe::{self, Face, FeError, Mesh, Sparse};
 use crate::scene::{Effects, FrameSpec, PatchLoad, Scene};
 use faer::sparse::Triplet;
@@ -274,7 +274,6 @@ pub fn reduce_with_progress(
             InterfaceRows { name: i.name.clone(), position: i.master.into(), translation, rotation }
         })
         .collect::<Vec<_>>();
-    let probe = midspan_probe(&mesh, &interfaces, &phi_nodal);
 
     let (c_tt, k_tt, patch_rows, time_constants_s, n_t_modes, n_t_inputs, b_tt, mean_t) = match thermal {
         Some(t) => (t.c_tt, t.k_tt, t.patches, t.time_constants, t.n_modes, t.n_inputs, t.b_tt, t.mean),
@@ -319,7 +318,6 @@ pub fn reduce_with_progress(
         k_tt,
         interfaces: interface_rows,
         patches: patch_rows,
-        probe,
         field: FieldRows {
             nodes: mesh.nodes.clone(),
             cells,
@@ -673,22 +671,6 @@ fn modal_damping(k: &DMatrix<f64>, m: &DMatrix<f64>, zeta: f64) -> DMatrix<f64> 
     let mv = l.l() * &eig.eigenvectors;
     let w = DVector::from_iterator(n, eig.eigenvalues.iter().map(|&lam| 2.0 * zeta * lam.max(0.0).sqrt()));
     symmetrize(&(&mv * DMatrix::from_diagonal(&w) * mv.transpose()))
-}
-
-/// The node nearest to the mid-point between the first two masters (or the first master).
-fn midspan_probe(mesh: &Mesh, interfaces: &[Interface], phi: &DMatrix<f64>) -> PointRows {
-    let target = match interfaces.get(1) {
-        Some(second) => 0.5 * (interfaces[0].master + second.master),
-        None => interfaces[0].master,
-    };
-    let a = (0..mesh.nodes.len())
-        .min_by(|&a, &b| {
-            let da = (Vector3::from(mesh.nodes[a]) - target).norm();
-            let db = (Vector3::from(mesh.nodes[b]) - target).norm();
-            da.total_cmp(&db)
-        })
-        .unwrap_or(0);
-    PointRows { position: mesh.nodes[a], translation: phi.rows(3 * a, 3).into_owned() }
 }
 
 /// The thermal reduction's results.

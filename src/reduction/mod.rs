@@ -77,9 +77,6 @@ pub struct ReducedBody {
     pub interfaces: Vec<InterfaceRows>,
     /// Thermal patches, in scene order.
     pub patches: Vec<PatchRows>,
-    /// Mid-span probe: the body-frame point on the axis half-way between the first two
-    /// interfaces (nearest node), for deflection outputs.
-    pub probe: PointRows,
     /// Nodal rows for pictures and temperature summaries.
     pub field: FieldRows,
 }
@@ -94,14 +91,6 @@ pub struct InterfaceRows {
     pub translation: DMatrix<f64>,
     /// Rotation rows (3 × n_p): small master rotation vector = `rotation · p`.
     pub rotation: DMatrix<f64>,
-}
-
-/// Displacement rows of one body point.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PointRows {
-    pub position: [f64; 3],
-    /// 3 × n_p.
-    pub translation: DMatrix<f64>,
 }
 
 /// What a thermal patch does in the reduced model.

@@ -6,7 +6,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use thermoflex::fe::Sparse;
-use thermoflex::reduction::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, PointRows, ReducedBody};
+use thermoflex::reduction::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, ReducedBody};
 use thermoflex::scene::{Effects, Material};
 
 /// xorshift64* — deterministic test randomness without a dependency.
@@ -190,7 +190,6 @@ pub fn build(spec: Spec) -> Synth {
         load: DVector::from_vec(rng.vec(n_t, 1.0)),
         area: 1e-3,
     });
-    let probe = PointRows { position: x[n / 3], translation: phi.rows(3 * (n / 3), 3).into_owned() };
     let field = FieldRows {
         nodes: x.clone(),
         cells: vec![],
@@ -220,7 +219,6 @@ pub fn build(spec: Spec) -> Synth {
         k_tt,
         interfaces,
         patches,
-        probe,
         field,
     };
     Synth { rb, m: dense, x, phi }

@@ -33,6 +33,19 @@ impl FlexibleBody {
         Ok(BodyPoint { position: Vector3::from(x), weights })
     }
 
+    /// The point at `x`, or, when no element contains it (a body without cells, a point
+    /// just off a curved surface), the node nearest to it.
+    pub fn point_or_nearest_node(&self, x: [f64; 3]) -> BodyPoint {
+        self.point(x).unwrap_or_else(|_| {
+            let d = |a: &[f64; 3]| (Vector3::from(*a) - Vector3::from(x)).norm();
+            let a = (0..self.field.nodes.len())
+                .min_by(|&a, &b| d(&self.field.nodes[a]).total_cmp(&d(&self.field.nodes[b])))
+                .unwrap_or(0);
+            let position = self.field.nodes.get(a).copied().unwrap_or(x);
+            BodyPoint { position: Vector3::from(position), weights: vec![(a, 1.0)] }
+        })
+    }
+
     /// Body-frame displacement of `pt`, m.
     pub fn displacement_at(&self, pt: &BodyPoint, c: &Config) -> Vector3<f64> {
         let d = &self.field.displacement;
