@@ -9,7 +9,7 @@
 use super::element::Kernel;
 use super::shape::node_count;
 use super::{ElementKind, FeError, FeModel, Mesh, Sparse};
-use crate::scene::Material;
+use super::Material;
 use faer::sparse::SymbolicSparseColMat;
 
 /// Checks the material: every value that must be positive is, and ν ∈ (−1, 0.5).

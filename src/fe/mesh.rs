@@ -11,7 +11,7 @@
 
 use super::shape::{edges, face_corner_count, faces};
 use super::{Element, ElementKind, Face, FeError, Mesh};
-use crate::scene::{FaceSelection, MeshSource};
+use super::{FaceSelection, MeshSource};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 

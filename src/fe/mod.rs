@@ -23,9 +23,10 @@ pub mod locate;
 mod mesh;
 pub mod quadrature;
 pub mod shape;
+mod spec;
 mod surface;
 
-pub use crate::scene::ElementKind;
+pub use spec::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
 pub use assembly::{assemble, validate_material};
 pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
 pub use shape::vtk_cell;
