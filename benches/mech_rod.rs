@@ -25,7 +25,7 @@ fn load(name: &str) -> (Scene, std::path::PathBuf) {
 }
 
 fn bench_scene(c: &mut Criterion, label: &str, scene: &Scene, dir: &Path) {
-    let (rb, _) = reduction::reduce(scene, dir, &mut |_| {}).expect("reduce");
+    let (rb, _) = reduction::reduce(&scene.body_input(), dir, &mut |_| {}).expect("reduce");
     let model = monolithic::build(scene, &rb).expect("model");
     let h = scene.solver.step;
     for tangent in [Tangent::Structural, Tangent::FiniteDifference] {

@@ -7,9 +7,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
+use thermoflex::model::cache::BodyCache;
 use thermoflex::model::monolithic;
 use thermoflex::model::{build_system, general_form, load_bodies};
-use thermoflex::reduction::{self, cache::BodyCache};
+use thermoflex::reduction;
 use thermoflex::scene::{SceneFile, any_from_toml_str, default_scene};
 
 /// A chain of `n` steel bars (0.2 m, 8 mm round, 6 structural modes, elastic only) hanging
@@ -45,7 +46,8 @@ interfaces = [{{ name = "a", faces = {{ set = "end0" }} }}, {{ name = "b", faces
 fn benches(c: &mut Criterion) {
     // The default scene: specialised builder against the general form, same reduced rod.
     let scene = default_scene();
-    let (rb, _) = reduction::reduce(&scene, Path::new("."), &mut |_| {}).expect("the default scene reduces");
+    let (rb, _) =
+        reduction::reduce(&scene.body_input(), Path::new("."), &mut |_| {}).expect("the default scene reduces");
     let special = monolithic::build(&scene, &rb).expect("specialised model");
     let mut rod = rb.clone();
     rod.name = "rod".into();

@@ -24,7 +24,7 @@ fn default_rod(c: &mut Criterion) {
     group.sample_size(10).measurement_time(Duration::from_secs(10));
     group.bench_function("default_rod", |b| {
         b.iter(|| {
-            let (body, _) = reduce(&scene, Path::new("."), &mut |_| {}).expect("reduces");
+            let (body, _) = reduce(&scene.body_input(), Path::new("."), &mut |_| {}).expect("reduces");
             // Keep the benchmark honest: the first bending frequency (Euler-Bernoulli 299 Hz).
             assert!((body.frequencies_hz[0] - 299.2).abs() < 3.0, "f1 = {}", body.frequencies_hz[0]);
             body
@@ -40,8 +40,9 @@ fn round_bar_100k(c: &mut Criterion) {
     let scene = scene_file("round_bar_100k.toml");
     let mut group = c.benchmark_group("reduce_100k");
     group.sample_size(10).warm_up_time(Duration::from_millis(1)).measurement_time(Duration::from_secs(1));
-    group
-        .bench_function("round_bar_100k", |b| b.iter(|| reduce(&scene, Path::new("."), &mut |_| {}).expect("reduces")));
+    group.bench_function("round_bar_100k", |b| {
+        b.iter(|| reduce(&scene.body_input(), Path::new("."), &mut |_| {}).expect("reduces"))
+    });
     group.finish();
 }
 

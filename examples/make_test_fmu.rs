@@ -42,8 +42,8 @@ fn main() {
     };
     let run = || -> Result<(), String> {
         let scene = thermoflex::scene::default_scene();
-        let (body, _) =
-            thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).map_err(|e| e.to_string())?;
+        let (body, _) = thermoflex::reduction::reduce(&scene.body_input(), Path::new("."), &mut |_| {})
+            .map_err(|e| e.to_string())?;
         thermoflex::fmi::package_body(&body, &library, &scene.name, out, FmiVersion::V2).map_err(|e| e.to_string())?;
         if let Some(out3) = &fmi3 {
             thermoflex::fmi::package_body(&body, &library, &scene.name, out3, FmiVersion::V3)

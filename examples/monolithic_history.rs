@@ -26,7 +26,7 @@ fn run(scene_path: &str, end: &str, out: &str, fmu: Option<&String>) -> Result<(
     let scene = thermoflex::scene::load(path).map_err(|e| e.to_string())?;
     let end: f64 = end.parse().map_err(|e| format!("END_TIME {end:?}: {e}"))?;
     let base = path.parent().unwrap_or(std::path::Path::new("."));
-    let (rb, _) = thermoflex::reduction::reduce(&scene, base, &mut |_| {}).map_err(|e| e.to_string())?;
+    let (rb, _) = thermoflex::reduction::reduce(&scene.body_input(), base, &mut |_| {}).map_err(|e| e.to_string())?;
     if let Some(fmu) = fmu {
         let lib = thermoflex::fmi::package::find_library()
             .ok_or("libthermoflex.so not found next to the example (cargo build)")?;

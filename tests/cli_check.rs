@@ -87,7 +87,7 @@ fn host_drives_the_rod_fmu() {
     let dir = std::env::temp_dir().join(format!("thermoflex-host-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp dir");
     let scene = thermoflex::scene::default_scene();
-    let (rb, _) = thermoflex::reduction::reduce(&scene, Path::new("."), &mut |_| {}).expect("reduce");
+    let (rb, _) = thermoflex::reduction::reduce(&scene.body_input(), Path::new("."), &mut |_| {}).expect("reduce");
     let lib = thermoflex::fmi::package::find_library().expect("libthermoflex.so built next to the test");
     let fmu = dir.join("rod.fmu");
     thermoflex::fmi::package_body(&rb, &lib, "rod", &fmu, thermoflex::fmi::FmiVersion::V2).expect("package");

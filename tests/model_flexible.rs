@@ -6,8 +6,8 @@
 
 use crate::model_four_bar::{angle_difference, freudenstein_with};
 use std::path::{Path, PathBuf};
+use thermoflex::model::cache::{BodyCache, Cached};
 use thermoflex::model::{BodyOrigin, Model, Recorder, build_system, load_bodies, simulate};
-use thermoflex::reduction::cache::{BodyCache, Cached};
 use thermoflex::reduction::{ReducedBody, file};
 use thermoflex::scene::{SceneFile, SystemScene, any_from_toml_str};
 

@@ -38,7 +38,7 @@ thermally_induced_modes = {induced}
 }
 
 fn reduce(s: &Scene) -> ReducedBody {
-    reduction::reduce(s, Path::new("."), &mut |_| {}).expect("reduction succeeds").0
+    reduction::reduce(&s.body_input(), Path::new("."), &mut |_| {}).expect("reduction succeeds").0
 }
 
 fn dense(a: &Sparse) -> DMatrix<f64> {

@@ -21,7 +21,7 @@ fn body() -> ReducedBody {
     let nodes = vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.1, 0.02, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.01]];
     ReducedBody {
         name: "rod ∅ test".into(),
-        source: Some(thermoflex::reduction::source::BodySource { scene: "name = \"x\"".into(), key: "ab12".into() }),
+        source: Some(thermoflex::reduction::BodySource { scene: "name = \"x\"".into(), key: "ab12".into() }),
         effects: Effects {
             elasticity: true,
             heat_conduction: true,

@@ -26,7 +26,7 @@ fn scene_with(file: &str, time_scales: &[f64]) -> Scene {
 }
 
 fn reduced(s: &Scene) -> ReducedBody {
-    reduction::reduce(s, Path::new("scenes"), &mut |_| {}).expect("reduces").0
+    reduction::reduce(&s.body_input(), Path::new("scenes"), &mut |_| {}).expect("reduces").0
 }
 
 /// The scene's thermal inputs at t, from its patch signals.

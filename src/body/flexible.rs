@@ -10,8 +10,8 @@
 
 use super::{Body, Config, Marker};
 use crate::kernels;
+use crate::reduction::Effects;
 use crate::reduction::{FieldRows, ReducedBody};
-use crate::scene::Effects;
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 
 mod points;

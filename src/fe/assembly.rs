@@ -6,10 +6,10 @@
 //! The 3N×3N and 3N×N patterns are the node pattern with every entry expanded to a 3×3 or
 //! 3×1 block, so one node-pair position serves all matrices.
 
+use super::Material;
 use super::element::Kernel;
 use super::shape::node_count;
 use super::{ElementKind, FeError, FeModel, Mesh, Sparse};
-use super::Material;
 use faer::sparse::SymbolicSparseColMat;
 
 /// Checks the material: every value that must be positive is, and ν ∈ (−1, 0.5).

@@ -26,10 +26,10 @@ pub mod shape;
 mod spec;
 mod surface;
 
-pub use spec::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
 pub use assembly::{assemble, validate_material};
 pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
 pub use shape::vtk_cell;
+pub use spec::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
 pub use surface::{convection, face_area, surface_load};
 
 /// Sparse matrix type used throughout the FE and reduction stages.

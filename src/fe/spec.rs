@@ -121,4 +121,3 @@ pub struct BoxRegion {
     pub min: [f64; 3],
     pub max: [f64; 3],
 }
-

@@ -3,9 +3,9 @@
 //! that file was reduced from a different section).
 
 use super::ModelError;
-use crate::reduction::cache::{BodyCache, Cached};
+use super::cache::{BodyCache, Cached};
+use super::source::{check_matches, recorded_scene};
 use crate::reduction::eigen::EigenProgress;
-use crate::reduction::source::check_matches;
 use crate::reduction::{ReducedBody, Stage, file};
 use crate::scene::{BodyKindName, SystemScene, validate_system};
 use std::path::{Path, PathBuf};
@@ -57,8 +57,8 @@ pub fn load_bodies(
                                 path.display()
                             ))
                         })?;
-                        let recorded =
-                            recorded.parse().map_err(|m| ModelError::Invalid(format!("{key}.body_file: {m}")))?;
+                        let recorded = recorded_scene(recorded)
+                            .map_err(|m| ModelError::Invalid(format!("{key}.body_file: {m}")))?;
                         s.bodies[i].fill_section(&recorded);
                         filled = true;
                     }

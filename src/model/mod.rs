@@ -9,10 +9,12 @@
 
 mod assemble;
 mod bodies;
+pub mod cache;
 pub mod monolithic;
 mod probe;
 mod run;
 mod slider_crank;
+pub mod source;
 
 pub use assemble::{ModelError, build_system};
 pub use bodies::{BodyOrigin, BodyProgress, load_bodies};
@@ -21,6 +23,23 @@ pub use run::{Flow, Observer, Recorder, RunReport, simulate};
 pub use slider_crank::{CRANK, ROD, SLIDER, general_form, slider_crank};
 
 use crate::body::FlexibleBody;
+use crate::reduction::eigen::EigenProgress;
+use crate::reduction::{ReducedBody, ReductionError, ReductionReport, Stage};
+use crate::scene::Scene;
+use std::path::Path;
+
+/// Reduce the body of `scene` (with `progress` as in [`crate::reduction::reduce_with_progress`])
+/// and record the scene it came from ([`source`]), so that a body file can be checked against
+/// the scene it is used with and cached by content.
+pub fn reduce_scene(
+    scene: &Scene,
+    base: &Path,
+    progress: &mut dyn FnMut(Stage, Option<EigenProgress>),
+) -> Result<(ReducedBody, ReductionReport), ReductionError> {
+    let (mut rb, report) = crate::reduction::reduce_with_progress(&scene.body_input(), base, progress)?;
+    rb.source = Some(source::record(scene, base).map_err(ReductionError::Cache)?);
+    Ok((rb, report))
+}
 use crate::mechanism::Mechanism;
 use crate::solver::{GeneralizedAlpha, SolverError, SolverOptions};
 

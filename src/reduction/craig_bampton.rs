@@ -1,4 +1,5 @@
-//! The thermomechanical Craig-Bampton reduction: from a scene's body to a [`ReducedBody`].
+//! The thermomechanical Craig-Bampton reduction: from a body's description ([`BodyInput`])
+//! to a [`ReducedBody`].
 //!
 //! Steps (docs/theory.md, "Reduction", derives each):
 //! 1. mesh and FE matrices (`fe`), moved into the body frame;
@@ -16,9 +17,9 @@
 
 use super::eigen::{self, EigenOptions, EigenProgress};
 use super::linalg::{self, Cholesky};
+use super::{BodyInput, FrameSpec};
 use super::{FieldRows, InterfaceRows, Invariants, PatchKind, PatchRows, ReducedBody};
 use crate::fe::{self, Face, FeError, Mesh, Sparse};
-use crate::scene::{Effects, FrameSpec, PatchLoad, Scene};
 use faer::sparse::Triplet;
 use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector3};
 use serde::Serialize;
@@ -93,11 +94,11 @@ pub struct ReductionReport {
 /// Reduce the scene's body. `base_dir` resolves relative mesh paths; `progress` is told
 /// when each stage starts.
 pub fn reduce(
-    scene: &Scene,
+    input: &BodyInput,
     base_dir: &Path,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<(ReducedBody, ReductionReport), ReductionError> {
-    reduce_with_progress(scene, base_dir, &mut |stage, detail| {
+    reduce_with_progress(input, base_dir, &mut |stage, detail| {
         if detail.is_none() {
             progress(stage)
         }
@@ -108,7 +109,7 @@ pub fn reduce(
 /// when a stage starts, then `progress(stage, Some(p))` after each block iteration of the
 /// structural and thermal eigensolvers (`p.converged` of `p.requested` pairs so far).
 pub fn reduce_with_progress(
-    scene: &Scene,
+    input: &BodyInput,
     base_dir: &Path,
     progress: &mut dyn FnMut(Stage, Option<EigenProgress>),
 ) -> Result<(ReducedBody, ReductionReport), ReductionError> {
@@ -119,9 +120,9 @@ pub fn reduce_with_progress(
         times.push((stage, clock.elapsed().as_secs_f64()));
         *clock = Instant::now();
     };
-    let effects = Effects::resolve(scene);
-    let body = &scene.body;
-    let settings = &scene.reduction;
+    let effects = input.effects;
+    let body = input;
+    let settings = &input.settings;
 
     progress(Stage::Mesh, None);
     let mut mesh = fe::build_mesh(&body.mesh, base_dir)?;
@@ -165,7 +166,7 @@ pub fn reduce_with_progress(
     // ---- thermal part (needed first: the thermally induced modes are driven by B_TT) ----
     let thermal = if effects.heat_conduction {
         progress(Stage::ThermalModes, None);
-        let t = reduce_thermal(&mesh, &model, scene, &patches, &mut |p| progress(Stage::ThermalModes, Some(p)))?;
+        let t = reduce_thermal(&mesh, &model, input, &patches, &mut |p| progress(Stage::ThermalModes, Some(p)))?;
         lap(Stage::ThermalModes, &mut times, &mut clock);
         Some(t)
     } else {
@@ -296,10 +297,9 @@ pub fn reduce_with_progress(
             (code, perm.iter().map(|&p| e.nodes[p]).collect())
         })
         .collect();
-    let source = super::source::BodySource::of(scene, base_dir).map_err(ReductionError::Cache)?;
     let reduced = ReducedBody {
-        name: scene.name.clone(),
-        source: Some(source),
+        name: input.name.clone(),
+        source: None,
         effects,
         material: body.material,
         n_f,
@@ -691,35 +691,36 @@ struct ThermalBasis {
 fn reduce_thermal(
     mesh: &Mesh,
     model: &fe::FeModel,
-    scene: &Scene,
+    input: &BodyInput,
     patches: &[Patch],
     progress: &mut dyn FnMut(EigenProgress),
 ) -> Result<ThermalBasis, ReductionError> {
     let n = mesh.nodes.len();
-    let settings = &scene.reduction;
-    let specs = &scene.body.patches;
+    let settings = &input.settings;
+    let specs = &input.patches;
     // Conduction plus convection, and the per-patch loads (nodal, per unit patch value).
     let mut k_full = model.conductivity.clone();
     let mut nodal_loads: Vec<Option<Vec<f64>>> = vec![None; patches.len()];
     for p in patches {
-        match &specs[p.index].load {
-            PatchLoad::Convection { film_coefficient, .. } => {
+        match specs[p.index].kind {
+            PatchKind::Convection => {
+                let film_coefficient = &specs[p.index].film_coefficient;
                 let (h, load) = fe::convection(mesh, &p.faces, *film_coefficient);
                 k_full = linalg::sparse_add(&k_full, 1.0, &h);
                 nodal_loads[p.index] = Some(load);
             }
-            PatchLoad::HeatFlux { .. } => nodal_loads[p.index] = Some(fe::surface_load(mesh, &p.faces)),
-            PatchLoad::Temperature { .. } => {}
+            PatchKind::HeatFlux => nodal_loads[p.index] = Some(fe::surface_load(mesh, &p.faces)),
+            PatchKind::Temperature => {}
         }
     }
     // Interface patches: prescribed temperature always; heat flux when constraint modes are on.
-    let is_interface = |p: &Patch| match specs[p.index].load {
-        PatchLoad::Temperature { .. } => true,
-        PatchLoad::HeatFlux { .. } => settings.thermal_constraint_modes,
-        PatchLoad::Convection { .. } => false,
+    let is_interface = |p: &Patch| match specs[p.index].kind {
+        PatchKind::Temperature => true,
+        PatchKind::HeatFlux => settings.thermal_constraint_modes,
+        PatchKind::Convection => false,
     };
     for p in patches.iter() {
-        if matches!(specs[p.index].load, PatchLoad::Temperature { .. }) && !settings.thermal_constraint_modes {
+        if specs[p.index].kind == PatchKind::Temperature && !settings.thermal_constraint_modes {
             return Err(ReductionError::Setup {
                 key: format!("patches[{}]", p.index),
                 message: "a prescribed patch temperature is a thermal interface coordinate, so reduction.thermal_constraint_modes must be true".into(),
@@ -733,8 +734,8 @@ fn reduce_thermal(
     // Coordinates: free (flux) patches first, then prescribed ones.
     let ordered: Vec<&Patch> = patches
         .iter()
-        .filter(|p| is_interface(p) && matches!(specs[p.index].load, PatchLoad::HeatFlux { .. }))
-        .chain(patches.iter().filter(|p| matches!(specs[p.index].load, PatchLoad::Temperature { .. })))
+        .filter(|p| is_interface(p) && specs[p.index].kind == PatchKind::HeatFlux)
+        .chain(patches.iter().filter(|p| specs[p.index].kind == PatchKind::Temperature))
         .collect();
     // Map node → (coordinate) for interface nodes; uniform patch = one coordinate.
     let mut coord_of = vec![None::<usize>; n];
@@ -760,7 +761,7 @@ fn reduce_thermal(
     let n_inputs: usize = ordered
         .iter()
         .zip(&patch_coords)
-        .filter(|(p, _)| matches!(specs[p.index].load, PatchLoad::Temperature { .. }))
+        .filter(|(p, _)| specs[p.index].kind == PatchKind::Temperature)
         .map(|(_, (_, c))| c.len())
         .sum();
     let internal: Vec<usize> = (0..n).filter(|&a| coord_of[a].is_none()).collect();
@@ -821,7 +822,7 @@ fn reduce_thermal(
     // Interior loads of the free heat-flux patches that are not interface coordinates.
     let flux_interior: Vec<DVector<f64>> = patches
         .iter()
-        .filter(|p| !is_interface(p) && matches!(specs[p.index].load, PatchLoad::HeatFlux { .. }))
+        .filter(|p| !is_interface(p) && specs[p.index].kind == PatchKind::HeatFlux)
         .filter_map(|p| nodal_loads[p.index].as_ref())
         .map(|f| DVector::from_iterator(n_i, internal.iter().map(|&a| f[a])))
         .collect();
@@ -866,11 +867,7 @@ fn reduce_thermal(
     let mut rows = Vec::new();
     for p in patches {
         let spec = &specs[p.index];
-        let kind = match spec.load {
-            PatchLoad::Temperature { .. } => PatchKind::Temperature,
-            PatchLoad::HeatFlux { .. } => PatchKind::HeatFlux,
-            PatchLoad::Convection { .. } => PatchKind::Convection,
-        };
+        let kind = spec.kind;
         let coordinates = patch_coords
             .iter()
             .find(|(i, _)| *i == p.index)

@@ -8,21 +8,44 @@
 //!
 //! The online stages (body, mechanism, FMI) read only [`ReducedBody`].
 
-pub mod cache;
 mod craig_bampton;
 pub mod eigen;
 pub mod file;
+mod input;
 pub mod invariants;
 pub mod linalg;
-pub mod source;
 
 pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce, reduce_with_progress};
+pub use input::{BodyInput, FrameSpec, InterfaceSpec, PatchInput, ReductionSettings};
 
-use crate::scene::{Effects, Material};
+use crate::fe::Material;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 pub use invariants::Invariants;
+
+/// What a reduced body was built from: the scene its reduction read (TOML) and a content key
+/// of it. The reduction stage stores it as given; the model layer writes and reads it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodySource {
+    pub scene: String,
+    /// Hex SHA-256 of what the reduction reads.
+    pub key: String,
+}
+
+/// The physical effects a body is reduced and run with (a scene resolves them from what it
+/// declares and what it forces; docs/scenes.md, `[effects]`). An effect that is off adds no
+/// coordinates and no terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Effects {
+    pub elasticity: bool,
+    pub heat_conduction: bool,
+    pub thermal_expansion: bool,
+    pub thermal_inertia_coupling: bool,
+    pub thermoelastic_heating: bool,
+    pub structural_damping: bool,
+    pub gravity: bool,
+}
 
 /// A reduced thermomechanical body: everything the online stage needs, nothing per FE node
 /// except the optional field rows used for pictures and summaries.
@@ -36,9 +59,10 @@ pub use invariants::Invariants;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReducedBody {
     pub name: String,
-    /// The scene it was reduced from and its content key (`None` for a body built in code).
+    /// What it was reduced from and its content key (`None` for a body reduced from a
+    /// [`BodyInput`] alone; a scene's bodies record their scene, see `model::source`).
     #[serde(default)]
-    pub source: Option<source::BodySource>,
+    pub source: Option<BodySource>,
     /// The effects this body was reduced for.
     pub effects: Effects,
     pub material: Material,

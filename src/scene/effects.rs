@@ -63,17 +63,7 @@ impl Effect {
     }
 }
 
-/// The resolved effects of a scene (inferred, then forced where the scene says so).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Effects {
-    pub elasticity: bool,
-    pub heat_conduction: bool,
-    pub thermal_expansion: bool,
-    pub thermal_inertia_coupling: bool,
-    pub thermoelastic_heating: bool,
-    pub structural_damping: bool,
-    pub gravity: bool,
-}
+pub use crate::reduction::Effects;
 
 /// Whether an effect's state was inferred from the scene or forced by `[effects]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

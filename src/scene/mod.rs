@@ -10,6 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::fe::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
+pub use crate::reduction::{FrameSpec, InterfaceSpec, ReductionSettings};
 
 mod effects;
 mod load;
@@ -26,6 +27,37 @@ pub use system::{
     JointItem, JointKindName, LoadAxes, MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene,
     body_key, split_marker_ref,
 };
+
+impl Scene {
+    /// What the reduction reads of this scene: the body section with its patches' kinds
+    /// (not their signals), the reduction settings and the resolved effects.
+    pub fn body_input(&self) -> crate::reduction::BodyInput {
+        use crate::reduction::{PatchInput, PatchKind};
+        let b = &self.body;
+        crate::reduction::BodyInput {
+            name: self.name.clone(),
+            mesh: b.mesh.clone(),
+            material: b.material,
+            interfaces: b.interfaces.clone(),
+            patches: b
+                .patches
+                .iter()
+                .map(|p| {
+                    let (kind, film_coefficient) = match &p.load {
+                        PatchLoad::Temperature { .. } => (PatchKind::Temperature, 0.0),
+                        PatchLoad::HeatFlux { .. } => (PatchKind::HeatFlux, 0.0),
+                        PatchLoad::Convection { film_coefficient, .. } => (PatchKind::Convection, *film_coefficient),
+                    };
+                    PatchInput { name: p.name.clone(), faces: p.faces.clone(), kind, film_coefficient, nodal: p.nodal }
+                })
+                .collect(),
+            frame: b.frame,
+            rigid: b.rigid,
+            settings: self.reduction.clone(),
+            effects: Effects::resolve(self),
+        }
+    }
+}
 
 /// A complete scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -74,17 +106,6 @@ pub struct BodySpec {
     /// When true the body is rigid (no structural coordinates), whatever the effects say.
     #[serde(default)]
     pub rigid: bool,
-}
-
-/// A structural interface: a face set rigidly (RBE2-like) coupled to a 6-dof master node.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InterfaceSpec {
-    pub name: String,
-    pub faces: FaceSelection,
-    /// Master node position (body frame, m); default: the centroid of the face set's nodes.
-    #[serde(default)]
-    pub master: Option<[f64; 3]>,
 }
 
 /// A thermal patch.
@@ -213,21 +234,6 @@ impl<'de> serde::de::Visitor<'de> for SignalVisitor {
     }
 }
 
-/// How the body frame is attached to the body.
-///
-/// `Chord` (default): the frame origin follows the first interface's master translation,
-/// its x axis points at the second interface's master (the chord), and its roll follows the
-/// first interface's rotation about x — the reference conditions of a simply supported beam.
-/// `FirstInterface`: all six coordinates of the first interface's master are the reference
-/// conditions (a cantilever frame).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrameSpec {
-    #[default]
-    Chord,
-    FirstInterface,
-}
-
 /// The mechanism the flexible body runs in.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -277,58 +283,8 @@ pub struct EffectSwitches {
     pub gravity: Option<bool>,
 }
 
-/// Reduction settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReductionSettings {
-    /// Number of structural fixed-interface normal modes Φ_ff.
-    #[serde(default = "default_structural_modes")]
-    pub structural_modes: usize,
-    /// Number of thermal fixed-interface modes Φ_TT.
-    #[serde(default = "default_thermal_modes")]
-    pub thermal_modes: usize,
-    /// Keep the thermal constraint modes Ψ_TT (one per patch coordinate).
-    #[serde(default = "yes")]
-    pub thermal_constraint_modes: bool,
-    /// Keep the thermally induced deformation modes Φ_fT, Ψ_fT.
-    #[serde(default = "yes")]
-    pub thermally_induced_modes: bool,
-    /// Time scales τ (s) the thermal basis must follow: for each, the response shapes of the
-    /// body's interior to its thermal interface coordinates (and free heat-flux loads) varying
-    /// as e^{t/τ} are added to the thermal basis (shifted thermal constraint modes; docs/theory.md
-    /// "Shifted thermal constraint modes"). Empty (the default): the static constraint modes
-    /// only, which follow inputs slower than the slowest kept thermal mode.
-    #[serde(default)]
-    pub thermal_time_scales: Vec<f64>,
-    /// Modal damping ratio ζ of every structural mode (structural damping effect).
-    #[serde(default = "default_damping_ratio")]
-    pub damping_ratio: f64,
-}
-
-fn default_structural_modes() -> usize {
-    8
-}
-fn default_thermal_modes() -> usize {
-    6
-}
-fn default_damping_ratio() -> f64 {
-    0.01
-}
 fn yes() -> bool {
     true
-}
-
-impl Default for ReductionSettings {
-    fn default() -> Self {
-        ReductionSettings {
-            structural_modes: default_structural_modes(),
-            thermal_modes: default_thermal_modes(),
-            thermal_constraint_modes: true,
-            thermally_induced_modes: true,
-            thermal_time_scales: Vec::new(),
-            damping_ratio: default_damping_ratio(),
-        }
-    }
 }
 
 /// Time integration settings (monolithic solver and FMU co-simulation).

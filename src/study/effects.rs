@@ -103,7 +103,7 @@ fn variant(
         return v.clone();
     }
     let v = (|| {
-        let (rb, _) = reduction::reduce(scene, base_dir, &mut |_| {}).map_err(|e| e.to_string())?;
+        let (rb, _) = reduction::reduce(&scene.body_input(), base_dir, &mut |_| {}).map_err(|e| e.to_string())?;
         let eval = eval_seconds(&rb)?;
         let h = scene.solver.step;
         let interval = 10.0 * h;

@@ -272,7 +272,7 @@ pub fn scene_with(scene: &Scene, basis: &Basis) -> Scene {
 /// Reduce `scene` with `basis`; returns the body and the thread CPU time it took.
 pub fn reduce_basis(scene: &Scene, base_dir: &Path, basis: &Basis) -> Result<(ReducedBody, f64), StudyError> {
     let t0 = thread_cpu_seconds();
-    let (rb, _) = reduction::reduce(&scene_with(scene, basis), base_dir, &mut |_| {})
+    let (rb, _) = reduction::reduce(&scene_with(scene, basis).body_input(), base_dir, &mut |_| {})
         .map_err(|e| StudyError::Reduction { settings: basis.to_string(), message: e.to_string() })?;
     Ok((rb, thread_cpu_seconds() - t0))
 }

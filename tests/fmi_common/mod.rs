@@ -11,7 +11,7 @@ pub fn default_body() -> &'static ReducedBody {
     static BODY: OnceLock<ReducedBody> = OnceLock::new();
     BODY.get_or_init(|| {
         let scene = thermoflex::scene::default_scene();
-        reduction::reduce(&scene, Path::new("."), &mut |_| {}).expect("the default scene reduces").0
+        reduction::reduce(&scene.body_input(), Path::new("."), &mut |_| {}).expect("the default scene reduces").0
     })
 }
 

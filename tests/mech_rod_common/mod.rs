@@ -25,7 +25,7 @@ pub fn load_scene(name: &str) -> Scene {
 
 /// Reduce a scene (its mesh is generated, so the base directory does not matter).
 pub fn reduce(scene: &Scene) -> ReducedBody {
-    reduction::reduce(scene, &scenes_dir(), &mut |_| {}).expect("reduction succeeds").0
+    reduction::reduce(&scene.body_input(), &scenes_dir(), &mut |_| {}).expect("reduction succeeds").0
 }
 
 /// Build the monolithic model of a scene around its reduced rod.

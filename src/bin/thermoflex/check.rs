@@ -10,9 +10,9 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use thermoflex::check::{CheckSettings, check};
 use thermoflex::fmi::host;
+use thermoflex::model::cache::BodyCache;
 use thermoflex::model::{BodyKind, build_system, general_form, load_bodies};
 use thermoflex::reduction::ReducedBody;
-use thermoflex::reduction::cache::BodyCache;
 use thermoflex::scene::{SceneFile, SystemScene};
 
 #[derive(clap::Args)]

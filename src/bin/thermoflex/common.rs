@@ -33,14 +33,15 @@ pub fn scene_and_body(
     let rb = reduction::file::load(body_path).map_err(|e| e.to_string())?;
     let (s, dir) = match (scene, &rb.source) {
         (None, Some(src)) => {
-            let recorded = src.parse().map_err(|e| format!("--body {}: {e}", body_path.display()))?;
+            let recorded = thermoflex::model::source::recorded_scene(src)
+                .map_err(|e| format!("--body {}: {e}", body_path.display()))?;
             scene::validate(&recorded)
                 .map_err(|e| format!("--body {}: the recorded scene: {e}", body_path.display()))?;
             (recorded, PathBuf::from("."))
         }
         _ => read_scene(scene)?,
     };
-    reduction::source::check_matches(&rb, &s).map_err(|e| {
+    thermoflex::model::source::check_matches(&rb, &s).map_err(|e| {
         format!(
             "--body {}: {e}\n(reduce the scene again with `thermoflex reduce`, or give the scene it was reduced from)",
             body_path.display()
@@ -110,7 +111,7 @@ impl StageBar {
 /// pairs inside the eigen stages); every command that reduces goes through here.
 pub fn reduce_with_bar(scene: &Scene, base: &Path) -> Result<(ReducedBody, ReductionReport), String> {
     let bar = StageBar::new(Stage::ALL.len(), "reduce");
-    let result = reduction::reduce_with_progress(scene, base, &mut |stage, detail| {
+    let result = thermoflex::model::reduce_scene(scene, base, &mut |stage, detail| {
         let index = Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0);
         match detail {
             None => bar.stage(index, stage.label()),

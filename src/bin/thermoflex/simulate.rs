@@ -4,9 +4,9 @@
 
 use crate::common;
 use std::path::{Path, PathBuf};
+use thermoflex::model::cache::{BodyCache, Cached};
 use thermoflex::model::{BodyOrigin, Flow, Model, Observer, build_system, general_form, load_bodies, simulate};
 use thermoflex::output::{Projection, RunFiles, TemperatureContours, VtkSeries};
-use thermoflex::reduction::cache::{BodyCache, Cached};
 use thermoflex::reduction::{ReducedBody, Stage};
 use thermoflex::scene::{Plane, SceneFile, SystemScene};
 use thermoflex::solver::GeneralizedAlpha;

@@ -2,9 +2,9 @@
 //! ([`super::source::content_key`]), so that an unchanged body is loaded instead of reduced
 //! again and two bodies with the same section share one file.
 
-use super::source::{BodySource, content_key};
-use super::{ReducedBody, ReductionError, ReductionReport, Stage, file, reduce_with_progress};
+use super::source::{content_key, recorded_scene};
 use crate::reduction::eigen::EigenProgress;
+use crate::reduction::{ReducedBody, ReductionError, ReductionReport, Stage, file};
 use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 
@@ -40,7 +40,7 @@ impl BodyCache {
     }
 
     /// The body of `scene` from the cache, or reduced (with `progress` as in
-    /// [`reduce_with_progress`]) and stored. A cached file that cannot be read, or that
+    /// [`crate::reduction::reduce_with_progress`]) and stored. A cached file that cannot be read, or that
     /// records another key, is reduced again and replaced. The returned body is named after
     /// `scene`.
     pub fn get_or_reduce(
@@ -58,11 +58,11 @@ impl BodyCache {
                 return Ok((rb, Cached::Loaded(path)));
             }
         }
-        let (rb, report) = reduce_with_progress(scene, base, progress)?;
+        let (rb, report) = super::reduce_scene(scene, base, progress)?;
         std::fs::create_dir_all(&self.dir)
             .map_err(|e| setup(format!("cannot create the body cache {}: {e}", self.dir.display())))?;
         file::save(&rb, &path).map_err(|e| setup(e.to_string()))?;
-        debug_assert!(rb.source.as_ref().is_some_and(|s| BodySource::parse(s).is_ok()));
+        debug_assert!(rb.source.as_ref().is_some_and(|s| recorded_scene(s).is_ok()));
         Ok((rb, Cached::Reduced(path, report)))
     }
 }

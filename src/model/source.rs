@@ -9,33 +9,20 @@
 //! scene that changes only those uses the same reduced body. The content key hashes the
 //! offline view with the bytes of a Gmsh mesh file and the body-file format version.
 
-use super::ReducedBody;
+use crate::reduction::{BodySource, ReducedBody};
 use crate::scene::{Scene, to_toml_string};
-use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
-/// The scene a reduced body was built from, and its content key.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BodySource {
-    /// The scene, as TOML (a general scene's body is recorded as the one-body scene of its
-    /// section).
-    pub scene: String,
-    /// Hex SHA-256 of the offline view and the mesh file ([`content_key`]).
-    pub key: String,
+/// The record of `scene`'s body (with relative mesh paths resolved against `base`).
+pub fn record(scene: &Scene, base: &Path) -> Result<BodySource, String> {
+    Ok(BodySource { scene: to_toml_string(scene).map_err(|e| e.to_string())?, key: content_key(scene, base)? })
 }
 
-impl BodySource {
-    /// Record `scene` (with relative mesh paths resolved against `base`).
-    pub fn of(scene: &Scene, base: &Path) -> Result<BodySource, String> {
-        Ok(BodySource { scene: to_toml_string(scene).map_err(|e| e.to_string())?, key: content_key(scene, base)? })
-    }
-
-    /// The recorded scene.
-    pub fn parse(&self) -> Result<Scene, String> {
-        toml::from_str(&self.scene).map_err(|e| format!("the recorded scene does not parse: {e}"))
-    }
+/// The scene a record holds.
+pub fn recorded_scene(source: &BodySource) -> Result<Scene, String> {
+    toml::from_str(&source.scene).map_err(|e| format!("the recorded scene does not parse: {e}"))
 }
 
 /// The keys of a patch's load that are online signals.
@@ -67,7 +54,7 @@ pub fn offline_view(scene: &Scene) -> Value {
 /// offline view and, for a Gmsh mesh, the mesh file's bytes.
 pub fn content_key(scene: &Scene, base: &Path) -> Result<String, String> {
     let mut h = Sha256::new();
-    h.update(super::file::FORMAT_VERSION.to_le_bytes());
+    h.update(crate::reduction::file::FORMAT_VERSION.to_le_bytes());
     h.update(offline_view(scene).to_string().as_bytes());
     if let Some(path) = scene.body.mesh.gmsh_path(base) {
         let bytes = std::fs::read(&path).map_err(|e| format!("cannot read mesh file {}: {e}", path.display()))?;
@@ -119,7 +106,7 @@ pub fn check_matches(rb: &ReducedBody, scene: &Scene) -> Result<(), String> {
     let Some(source) = &rb.source else {
         return Err("the body file does not record the scene it was reduced from (reduce it again)".into());
     };
-    let recorded = source.parse()?;
+    let recorded = recorded_scene(source)?;
     let d = differences(&recorded, scene);
     if d.is_empty() {
         return Ok(());
