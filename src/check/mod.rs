@@ -143,21 +143,25 @@ impl Host<'_> {
         (pose, v)
     }
 
+    /// A rigid body's configuration from the host state.
+    fn rigid_config(y: &[f64], offset: usize) -> Config<'static> {
+        let (pose, v) = Self::rigid_state(y, offset);
+        Config {
+            r: pose.r,
+            rot: pose.rot,
+            p_f: &[],
+            p_t: &[],
+            r_dot: Vector3::new(v[0], v[1], v[2]),
+            omega: Vector3::new(v[3], v[4], v[5]),
+            p_f_dot: &[],
+        }
+    }
+
     /// Marker `m` of body `b` with its first column: a rigid body's own marker, or a
     /// flexible body's interface master (turned for a joint-side copy) from its FMU.
     fn marker(&self, b: usize, m: usize, y: &[f64]) -> (Marker, usize) {
         if let Some(r) = self.rigid.iter().find(|r| r.body == b) {
-            let (pose, v) = Self::rigid_state(y, r.offset);
-            let c = Config {
-                r: pose.r,
-                rot: pose.rot,
-                p_f: &[],
-                p_t: &[],
-                r_dot: Vector3::new(v[0], v[1], v[2]),
-                omega: Vector3::new(v[3], v[4], v[5]),
-                p_f_dot: &[],
-            };
-            return (self.mech().body(b).marker(m, &c), r.column);
+            return (self.mech().body(b).marker(m, &Self::rigid_config(y, r.offset)), r.column);
         }
         let f = self.fmus.iter().find(|f| f.body == b).expect("every body is rigid or an FMU");
         let n_if = f.markers.len();
@@ -291,24 +295,15 @@ impl Ode for Host<'_> {
         // The rigid bodies: M v̇ = h + g, q̇ = ½ q ⊗ (0, ω̄).
         let gravity = mech.gravity;
         for r in &self.rigid {
-            let (pose, v) = Self::rigid_state(y, r.offset);
-            let w = Vector3::new(v[3], v[4], v[5]);
-            let c = Config {
-                r: pose.r,
-                rot: pose.rot,
-                p_f: &[],
-                p_t: &[],
-                r_dot: Vector3::new(v[0], v[1], v[2]),
-                omega: w,
-                p_f_dot: &[],
-            };
+            let c = Self::rigid_config(y, r.offset);
+            let (v, w) = (&y[r.offset + 7..r.offset + 10], c.omega);
             let body = mech.body(r.body);
             let rhs = body.forces(&c, &gravity) + g.rows(r.column, 6);
             let vdot = body.mass_matrix(&c).lu().solve(&rhs).ok_or("a rigid body's mass matrix is singular")?;
             let q = Quaternion::new(y[r.offset + 3], y[r.offset + 4], y[r.offset + 5], y[r.offset + 6]);
             let qd = q * Quaternion::from_parts(0.0, w) * 0.5;
             let o = r.offset;
-            dy[o..o + 3].copy_from_slice(&v[0..3]);
+            dy[o..o + 3].copy_from_slice(v);
             dy[o + 3..o + 7].copy_from_slice(&[qd.w, qd.i, qd.j, qd.k]);
             dy[o + 7..o + 13].copy_from_slice(vdot.as_slice());
         }
