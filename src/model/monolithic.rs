@@ -142,17 +142,7 @@ pub fn build(scene: &Scene, rb: &ReducedBody) -> Result<SceneModel, RunError> {
     Ok(SceneModel { mechanism, rod, crank_speed, reference_temperature: rb.material.reference_temperature })
 }
 
-/// The named quantities of one sample, in column order.
-pub const QUANTITIES: [&str; 8] = [
-    "time",
-    "crank_angle",
-    "slider_position",
-    "rod_midspan_deflection_y",
-    "rod_midspan_deflection_z",
-    "rod_elongation",
-    "rod_T_max",
-    "rod_T_mean",
-];
+pub use super::slider_crank::QUANTITIES;
 
 /// Sample the named quantities ([`QUANTITIES`]) of the current solver state.
 pub fn sample(model: &SceneModel, solver: &GeneralizedAlpha) -> [f64; 8] {

@@ -11,7 +11,6 @@
 //! the offset); its rod-side axis is the rod's body y axis, chosen at t = 0 as z × u₀ (u₀
 //! the rod direction), so the rod never passes the gimbal-lock direction (|u · z| ≤ r/L).
 
-use super::monolithic::QUANTITIES;
 use crate::body::{Body, Config, RigidBody};
 use crate::mechanism::{AngleLaw, Attach, Driver, Frame, JointKind, Mechanism, MechanismError, Pose};
 use crate::reduction::ReducedBody;
@@ -21,6 +20,19 @@ use crate::scene::{
     SystemScene,
 };
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// The named quantities of the slider-crank, in column order: its sample row and the
+/// probe names of its general form.
+pub const QUANTITIES: [&str; 8] = [
+    "time",
+    "crank_angle",
+    "slider_position",
+    "rod_midspan_deflection_y",
+    "rod_midspan_deflection_z",
+    "rod_elongation",
+    "rod_T_max",
+    "rod_T_mean",
+];
 
 /// Body index of the crank in [`slider_crank`]'s mechanism.
 pub const CRANK: usize = 0;
@@ -140,7 +152,7 @@ pub fn slider_crank(
 /// The slider-crank shorthand of a format-1 scene written out as a general scene: the same
 /// bodies in the same order (crank, rod, slider), the same joints and driver, the rod's body
 /// section as the scene's `[body]`, and the shorthand's quantities as named probes
-/// ([`super::monolithic::QUANTITIES`]). `rb` is the scene's reduced rod (its interface
+/// ([`QUANTITIES`]). `rb` is the scene's reduced rod (its interface
 /// masters give the rod length, as in [`slider_crank`]); `None` for a scene without a
 /// mechanism.
 pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScene>, MechanismError> {
