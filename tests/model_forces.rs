@@ -209,8 +209,17 @@ driver = "actuator"
 name = "tension"
 kind = "spring_tension"
 force = "spring"
+
+[[probes]]
+name = "rail_travel"
+kind = "joint_translation"
+joint = "rail"
 "#;
     let rec = run(&scene(extra, 1e-3, 1.0));
+    // The rail's translation is the block's position along it (the rail's ground point is
+    // the origin).
+    let (x, travel) = (rec.column("x").unwrap(), rec.column("rail_travel").unwrap());
+    assert!(x.iter().zip(&travel).all(|(a, b)| (a - b).abs() < 1e-12), "joint translation = x");
     let col = |n: &str| rec.column(n).unwrap();
     let (t, x, s, push, tension) = (col("time"), col("x"), col("s"), col("push"), col("tension"));
     let mut worst: [f64; 3] = [0.0; 3];

@@ -273,3 +273,34 @@ fn a_driver_signal_reproduces_the_constant_speed() {
     let e = any_from_toml_str(&late, "four_bar.toml").unwrap_err().to_string();
     assert!(e.contains("drivers[0].signal") && e.contains("starting at 0"), "{e}");
 }
+
+/// Joint angles and a marker's orientation: the crank pivot turns with the driver, the
+/// rocker pivot by the rocker angle's change, and the coupler's Euler parameters describe a
+/// turn about z by the coupler's direction angle.
+#[test]
+fn joint_angle_and_orientation_probes_follow_the_links() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE)).unwrap();
+    let extra = "[[probes]]\nname = \"pivot2\"\nkind = \"joint_angle\"\njoint = \"crank_pivot\"\n\n\
+[[probes]]\nname = \"pivot4\"\nkind = \"joint_angle\"\njoint = \"rocker_pivot\"\n\n\
+[[probes]]\nname = \"coupler_q\"\nkind = \"orientation\"\nmarker = \"coupler.a\"\n\n\
+[[probes]]\nname = \"coupler_angle\"\nkind = \"direction_angle\"\nfrom = \"coupler.a\"\nto = \"coupler.b\"\n\n[solver]";
+    let SceneFile::System(s) = any_from_toml_str(&text.replace("[solver]", extra), "fb.toml").unwrap() else {
+        unreachable!()
+    };
+    let rec = run(&build_system(&s, &[]).unwrap());
+    let col = |n: &str| rec.column(n).unwrap_or_else(|| panic!("{n}"));
+    let (crank, rocker, p2, p4) = (col("crank_angle"), col("rocker_angle"), col("pivot2"), col("pivot4"));
+    let (qw, qz, coupler) = (col("coupler_q.w"), col("coupler_q.z"), col("coupler_angle"));
+    let mut worst: f64 = 0.0;
+    for k in 0..crank.len() {
+        worst = worst.max((p2[k] - crank[k]).abs()).max((p4[k] - (rocker[k] - rocker[0])).abs());
+        worst = worst.max(angle_difference(2.0 * qz[k].atan2(qw[k]), coupler[k]).abs());
+    }
+    // Both sides of each measure read the same solved configuration: round-off apart.
+    assert!(worst < 1e-10, "joint angles / orientation off by {worst} rad");
+    // A joint angle of a spherical joint is refused.
+    let bad = text
+        .replace("[solver]", "[[probes]]\nname = \"x\"\nkind = \"joint_angle\"\njoint = \"crank_coupler\"\n\n[solver]");
+    let e = any_from_toml_str(&bad, "fb.toml").unwrap_err().to_string();
+    assert!(e.contains("joint_angle") && e.contains("revolute or cylindrical") && e.contains("spherical"), "{e}");
+}

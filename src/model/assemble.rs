@@ -430,6 +430,19 @@ fn probe(cx: &Resolve, i: usize, p: &ProbeItem) -> Result<ProbeKind, ModelError>
     Ok(match p.kind {
         ProbeKindName::Position => ProbeKind::Position { point: point(&p.marker)?, component },
         ProbeKindName::Velocity => ProbeKind::Velocity { point: point(&p.marker)?, component },
+        ProbeKindName::Orientation => match point(&p.marker)? {
+            Point::Marker { body, marker } => ProbeKind::Orientation { body, marker },
+            Point::Ground(_) => return Err(bad("the ground has no moving frame")),
+        },
+        ProbeKindName::JointAngle | ProbeKindName::JointTranslation => {
+            let name = p.joint.as_deref().ok_or_else(|| bad("a joint is missing"))?;
+            let joint = s.joints.iter().position(|x| x.name == name).ok_or_else(|| bad("no such joint"))?;
+            if p.kind == ProbeKindName::JointAngle {
+                ProbeKind::JointAngle { joint }
+            } else {
+                ProbeKind::JointTranslation { joint }
+            }
+        }
         ProbeKindName::Distance => ProbeKind::Distance { from: point(&p.from)?, to: point(&p.to)? },
         ProbeKindName::DirectionAngle => {
             let axis = match &p.axis {

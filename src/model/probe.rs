@@ -22,6 +22,13 @@ pub enum ProbeKind {
     Position { point: Point, component: Option<usize> },
     /// Global velocity of a point, m/s.
     Velocity { point: Point, component: Option<usize> },
+    /// Euler parameters (w, x, y, z) of marker `marker` of body `body`, frame → global.
+    Orientation { body: usize, marker: usize },
+    /// Rotation about z of joint `joint`'s side-b frame relative to its side-a frame, rad,
+    /// continuous.
+    JointAngle { joint: usize },
+    /// z_a · (p_b − p_a) of joint `joint`, m.
+    JointTranslation { joint: usize },
     /// Angle of `to − from` about `axis` measured from `reference` (both unit, reference ⟂
     /// axis), rad, unwrapped so that it is continuous over turns.
     DirectionAngle { from: Point, to: Point, axis: Vector3<f64>, reference: Vector3<f64> },
@@ -122,6 +129,9 @@ impl Probe {
             | ProbeKind::JointTorque { component: None, .. } => {
                 ["x", "y", "z"].iter().map(|c| format!("{}.{c}", self.name)).collect()
             }
+            ProbeKind::Orientation { .. } => {
+                ["w", "x", "y", "z"].iter().map(|c| format!("{}.{c}", self.name)).collect()
+            }
             _ => vec![self.name.clone()],
         }
     }
@@ -134,7 +144,9 @@ impl Probe {
             | ProbeKind::ChordDeflection { .. }
             | ProbeKind::Elongation { .. } => "m",
             ProbeKind::Velocity { .. } => "m/s",
-            ProbeKind::DirectionAngle { .. } | ProbeKind::DriverAngle { .. } => "rad",
+            ProbeKind::DirectionAngle { .. } | ProbeKind::DriverAngle { .. } | ProbeKind::JointAngle { .. } => "rad",
+            ProbeKind::JointTranslation { .. } => "m",
+            ProbeKind::Orientation { .. } => "1",
             ProbeKind::DriverTorque { .. } => "N m",
             ProbeKind::DriverPower { .. } => "W",
             ProbeKind::KineticEnergy { .. }
@@ -279,6 +291,28 @@ impl Sampler {
                     row.push(a);
                 }
                 ProbeKind::Distance { from, to } => row.push((point(to).0 - point(from).0).norm()),
+                ProbeKind::Orientation { body, marker } => {
+                    let m = mech.body(*body).marker(*marker, &s.config(*body));
+                    let q = nalgebra::UnitQuaternion::from_matrix(&m.rotation);
+                    // The sign that keeps w ≥ 0 (q and −q are the same rotation).
+                    let q = if q.w < 0.0 { -q.into_inner() } else { q.into_inner() };
+                    row.extend_from_slice(&[q.w, q.i, q.j, q.k]);
+                }
+                ProbeKind::JointAngle { joint } => {
+                    let (ra, _, rb, _) = joint_frames(mech, *joint, s);
+                    let rel = ra.transpose() * rb;
+                    let raw = rel[(1, 0)].atan2(rel[(0, 0)]);
+                    let a = match self.previous[k] {
+                        Some(prev) => raw + std::f64::consts::TAU * ((prev - raw) / std::f64::consts::TAU).round(),
+                        None => raw,
+                    };
+                    self.previous[k] = Some(a);
+                    row.push(a);
+                }
+                ProbeKind::JointTranslation { joint } => {
+                    let (ra, pa, _, pb) = joint_frames(mech, *joint, s);
+                    row.push(ra.column(2).dot(&(pb - pa)));
+                }
                 ProbeKind::DriverAngle { driver } => row.push(cx.drivers[*driver].law.eval(s.time()).0),
                 ProbeKind::DriverTorque { driver } => row.push(driver_torque(&cx.drivers[*driver], s)),
                 ProbeKind::DriverPower { driver } => {
@@ -346,6 +380,24 @@ impl Sampler {
             }
         }
     }
+}
+
+/// The frames (rotation, origin) of joint `j`'s two sides, global.
+fn joint_frames(
+    mech: &Mechanism,
+    j: usize,
+    s: &dyn ProbeState,
+) -> (Matrix3<f64>, Vector3<f64>, Matrix3<f64>, Vector3<f64>) {
+    let frame = |a: &crate::mechanism::Attach| match a {
+        crate::mechanism::Attach::Ground(f) => (f.rotation, f.position),
+        crate::mechanism::Attach::Marker { body, marker } => {
+            let m = mech.body(*body).marker(*marker, &s.config(*body));
+            (m.rotation, m.position)
+        }
+    };
+    let joint = &mech.joints()[j];
+    let ((ra, pa), (rb, pb)) = (frame(&joint.a), frame(&joint.b));
+    (ra, pa, rb, pb)
 }
 
 /// The torque about the driver's axis (or, for a translation driver, the force along it)

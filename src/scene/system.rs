@@ -410,6 +410,14 @@ pub enum ProbeKindName {
     SpringTension,
     /// Energy stored in a spring-damper's spring, ½ k (L − L₀)², J.
     SpringEnergy,
+    /// Orientation of a marker's frame: its Euler parameters (w, x, y, z), frame → global.
+    Orientation,
+    /// Rotation of a revolute or cylindrical joint's side b relative to side a about the
+    /// joint axis, from t = 0, rad, continuous over turns.
+    JointAngle,
+    /// Translation of a prismatic or cylindrical joint's side b relative to side a along the
+    /// joint axis, m.
+    JointTranslation,
     /// Force the joint applies to its side-b body, global axes, N.
     JointForce,
     /// Torque the joint applies to its side-b body about the side-b marker, global axes, N m.
@@ -858,6 +866,45 @@ impl super::validate::Checker {
                 }
                 &["marker", "component"]
             }
+            K::Orientation => {
+                if let Some(m) = need(self, "marker", &p.marker) {
+                    if m.starts_with("ground.") {
+                        self.fail(
+                            format!("{key}.marker"),
+                            "the ground's points have no moving frame: name a body's marker",
+                        );
+                    } else {
+                        self.marker_ref(s, &format!("{key}.marker"), &m);
+                    }
+                }
+                &["marker"]
+            }
+            K::JointAngle | K::JointTranslation => {
+                if let Some(j) = need(self, "joint", &p.joint) {
+                    let allowed: &[JointKindName] = if p.kind == K::JointAngle {
+                        &[JointKindName::Revolute, JointKindName::Cylindrical]
+                    } else {
+                        &[JointKindName::Prismatic, JointKindName::Cylindrical]
+                    };
+                    match s.joints.iter().find(|x| x.name == j) {
+                        None => {
+                            let names = s.joints.iter().map(|x| x.name.clone());
+                            self.fail(format!("{key}.joint"), format!("no joint `{j}` (joints: {})", list(names)));
+                        }
+                        Some(x) if !allowed.contains(&x.kind) => self.fail(
+                            format!("{key}.joint"),
+                            format!(
+                                "a `{}` probe reads a {} joint, but `{j}` is {}",
+                                kind_name(p.kind),
+                                allowed.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(" or "),
+                                x.kind.as_str()
+                            ),
+                        ),
+                        Some(_) => {}
+                    }
+                }
+                &["joint"]
+            }
             K::DirectionAngle | K::Distance => {
                 for (field, v) in [("from", &p.from), ("to", &p.to)] {
                     if let Some(m) = need(self, field, v) {
@@ -1127,6 +1174,9 @@ pub fn kind_name(k: ProbeKindName) -> &'static str {
         ProbeKindName::ThermalEnergy => "thermal_energy",
         ProbeKindName::SpringTension => "spring_tension",
         ProbeKindName::SpringEnergy => "spring_energy",
+        ProbeKindName::Orientation => "orientation",
+        ProbeKindName::JointAngle => "joint_angle",
+        ProbeKindName::JointTranslation => "joint_translation",
         ProbeKindName::JointForce => "joint_force",
         ProbeKindName::JointTorque => "joint_torque",
     }
