@@ -403,3 +403,59 @@ fn twin_slider_crank_motor_work_is_the_change_of_energy() {
     assert!(d2 < 0.4 * d1, "the defect falls when h halves: {d1} -> {d2}");
     assert!(without_u > 3.0 * d1, "the strain energy counts: {without_u} J without it, {d1} J with it");
 }
+
+/// A rigid body given by a mesh and a density: its mass, centre of mass and inertia are the
+/// box's closed forms (the consistent mass integrates x xᵀ exactly), and the model runs.
+#[test]
+fn rigid_body_from_a_mesh_gets_the_box_mass_properties() {
+    let text = r#"format = 2
+name = "pendulum"
+
+[loads]
+gravity = [0.0, -9.81, 0.0]
+
+[[bodies]]
+name = "bar"
+kind = "rigid"
+mesh = { kind = "box_bar", length = 0.2, width = 0.02, height = 0.01, divisions = [10, 2, 1], element = "hex20" }
+density = 7870.0
+markers = [{ name = "pivot", position = [0.0, 0.0, 0.0] }]
+
+[[joints]]
+name = "hinge"
+kind = "revolute"
+a = "ground.origin"
+b = "bar.pivot"
+axis = "z"
+
+[[probes]]
+name = "angle"
+kind = "joint_angle"
+joint = "hinge"
+
+[solver]
+end_time = 0.2
+step = 1e-3
+"#;
+    let mut s = parse(text);
+    let loaded = bodies(&mut s, &temp_dir("rigid-mesh"));
+    assert!(loaded.is_empty(), "no flexible body");
+    let b = &s.bodies[0];
+    let (l, w, h, rho) = (0.2, 0.02, 0.01, 7870.0);
+    let m = rho * l * w * h;
+    let expect = [m * (w * w + h * h) / 12.0, m * (l * l + h * h) / 12.0, m * (l * l + w * w) / 12.0];
+    assert!((b.mass.unwrap() - m).abs() < 1e-12 * m, "mass {:?} vs {m}", b.mass);
+    assert!((b.center_of_mass[0] - 0.1).abs() < 1e-12 && b.center_of_mass[1].abs() < 1e-12, "{:?}", b.center_of_mass);
+    let j = b.inertia.unwrap();
+    for i in 0..3 {
+        assert!((j[i][i] - expect[i]).abs() < 1e-12 * expect[2], "I[{i}][{i}] = {} vs {}", j[i][i], expect[i]);
+        for k in 0..3 {
+            if k != i {
+                assert!(j[i][k].abs() < 1e-12 * expect[2], "I[{i}][{k}] = {}", j[i][k]);
+            }
+        }
+    }
+    // It swings: a compound pendulum released horizontally falls (angle decreases).
+    let rec = run(&build_system(&s, &[]).unwrap());
+    assert!(*rec.column("angle").unwrap().last().unwrap() < -0.1);
+}

@@ -155,6 +155,35 @@ impl NodePattern {
     }
 }
 
+/// Mass m, first moment ∫ρ x dV and second moment ∫ρ x xᵀ dV of `mesh` at uniform
+/// `density` (kg/m³), from the consistent mass pattern: with the isoparametric geometry
+/// x = Σ N_a x_a these are Σ_ab m_ab, Σ_ab m_ab x_b and Σ_ab m_ab x_a x_bᵀ exactly.
+pub fn mass_properties(mesh: &Mesh, density: f64) -> Result<(f64, [f64; 3], [[f64; 3]; 3]), FeError> {
+    validate_elements(mesh)?;
+    let mut kernels: [Option<Kernel>; 4] = Default::default();
+    let (mut m, mut s, mut pi) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
+    let mut x = Vec::with_capacity(20);
+    for el in &mesh.elements {
+        x.clear();
+        x.extend(el.nodes.iter().map(|&a| mesh.nodes[a]));
+        let kern = kernel(&mut kernels, el.kind);
+        kern.integrate(&x);
+        for la in 0..kern.nn {
+            for lb in 0..kern.nn {
+                let w = density * kern.m(la, lb);
+                m += w;
+                for i in 0..3 {
+                    s[i] += w * x[lb][i];
+                    for j in 0..3 {
+                        pi[i][j] += w * x[la][i] * x[lb][j];
+                    }
+                }
+            }
+        }
+    }
+    Ok((m, s, pi))
+}
+
 /// Assembles mass pattern, stiffness, thermal stress coupling, heat capacity and
 /// conductivity of `mesh` for `material`, after validating both.
 pub fn assemble(mesh: &Mesh, material: &Material) -> Result<FeModel, FeError> {

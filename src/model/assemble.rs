@@ -89,7 +89,9 @@ pub fn build_system(s: &SystemScene, reduced: &[ReducedBody]) -> Result<Model, M
         built.push(match b.kind {
             BodyKindName::Rigid => {
                 let (Some(mass), Some(j)) = (b.mass, b.inertia) else {
-                    return Err(bad(format!("{key}: a rigid body needs mass and inertia")));
+                    return Err(bad(format!(
+                        "{key}: a rigid body needs mass and inertia (one given by a mesh gets them from load_bodies)"
+                    )));
                 };
                 let inertia = Matrix3::from_fn(|r, c| j[r][c]);
                 let mut body = RigidBody::from_com(mass, vec(&b.center_of_mass), inertia);

@@ -10,6 +10,26 @@ use crate::reduction::{ReducedBody, Stage, file};
 use crate::scene::{BodyKindName, SystemScene, validate_system};
 use std::path::{Path, PathBuf};
 
+/// Mass, centre of mass and inertia about it (body axes = mesh coordinates) of a rigid body
+/// given by a mesh at uniform density.
+fn mass_properties(
+    mesh: &crate::fe::MeshSource,
+    density: f64,
+    base: &Path,
+) -> Result<(f64, [f64; 3], [[f64; 3]; 3]), String> {
+    let mesh = crate::fe::build_mesh(mesh, base).map_err(|e| e.to_string())?;
+    let (m, s, pi) = crate::fe::mass_properties(&mesh, density).map_err(|e| e.to_string())?;
+    if !(m > 0.0) {
+        return Err(format!("the mesh has no mass ({m} kg)"));
+    }
+    let c = s.map(|x| x / m);
+    // Second moment about the centre, then I = tr(Π_c) 1 − Π_c.
+    let pc: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| pi[i][j] - m * c[i] * c[j]));
+    let tr = pc[0][0] + pc[1][1] + pc[2][2];
+    let inertia = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { tr - pc[i][j] } else { -pc[i][j] }));
+    Ok((m, c, inertia))
+}
+
 /// Where a flexible body's reduced body came from.
 #[derive(Debug)]
 pub enum BodyOrigin {
@@ -24,7 +44,8 @@ pub enum BodyOrigin {
 pub type BodyProgress<'a> = dyn FnMut(usize, &str, Stage, Option<EigenProgress>) + 'a;
 
 /// The reduced body of every flexible body of `s` (named after it), in scene order, with
-/// where each came from. A body given only as a `body_file` gets its section from the scene
+/// where each came from; a rigid body given by a mesh and a density gets its mass
+/// properties from them (and becomes a rigid body of given mass and inertia). A body given only as a `body_file` gets its section from the scene
 /// the file records, and the scene is validated again with it (so its markers are checked);
 /// a body with both a section and a file must match the file.
 pub fn load_bodies(
@@ -37,7 +58,14 @@ pub fn load_bodies(
     let mut filled = false;
     for i in 0..s.bodies.len() {
         let b = &s.bodies[i];
-        if b.kind != BodyKindName::Flexible {
+        if b.kind == BodyKindName::Rigid {
+            if let (Some(mesh), Some(density)) = (&b.mesh, b.density) {
+                let key = format!("bodies[{i}]");
+                let (mass, com, inertia) = mass_properties(mesh, density, base)
+                    .map_err(|e| ModelError::Invalid(format!("{key}.mesh: {e}")))?;
+                let b = &mut s.bodies[i];
+                (b.mass, b.center_of_mass, b.inertia, b.mesh, b.density) = (Some(mass), com, Some(inertia), None, None);
+            }
             continue;
         }
         let key = format!("bodies[{i}]");

@@ -199,6 +199,7 @@ pub fn general_form(scene: &Scene, rb: &ReducedBody) -> Result<Option<SystemScen
         velocity: [0.0; 3],
         angular_velocity: [0.0; 3],
         mesh: None,
+        density: None,
         material: None,
         interfaces: Vec::new(),
         patches: Vec::new(),

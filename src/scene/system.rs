@@ -104,9 +104,14 @@ pub struct BodyItem {
     /// Initial angular velocity, global, rad/s (made consistent likewise).
     #[serde(default)]
     pub angular_velocity: [f64; 3],
-    /// Flexible bodies: the mesh (its interfaces are the body's markers).
+    /// Flexible bodies: the mesh (its interfaces are the body's markers). Rigid bodies: a
+    /// mesh whose mass properties, at `density`, replace `mass`, `center_of_mass` and
+    /// `inertia` (body axes = mesh coordinates).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshSource>,
+    /// Rigid bodies given by a mesh: the density, kg/m³.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
     /// Flexible bodies: the material.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<Material>,
@@ -594,6 +599,7 @@ impl super::validate::Checker {
     fn flexible_body(&mut self, s: &SystemScene, i: usize, b: &BodyItem) {
         let key = format!("bodies[{i}]");
         let rigid_keys = [
+            ("density", b.density.is_some()),
             ("mass", b.mass.is_some()),
             ("inertia", b.inertia.is_some()),
             ("center_of_mass", b.center_of_mass != [0.0; 3]),
@@ -653,7 +659,6 @@ impl super::validate::Checker {
 
     fn rigid_body(&mut self, key: &str, b: &BodyItem) {
         let flexible_keys = [
-            ("mesh", b.mesh.is_some()),
             ("material", b.material.is_some()),
             ("interfaces", !b.interfaces.is_empty()),
             ("patches", !b.patches.is_empty()),
@@ -670,16 +675,44 @@ impl super::validate::Checker {
                 );
             }
         }
-        match b.mass {
-            None => self.fail(format!("{key}.mass"), "a rigid body needs its mass, kg"),
-            Some(m) => self.positive(&format!("{key}.mass"), m, "mass, kg"),
-        }
-        self.vec3(&format!("{key}.center_of_mass"), &b.center_of_mass, "m");
-        match &b.inertia {
-            None => {
-                self.fail(format!("{key}.inertia"), "a rigid body needs its inertia tensor about the centre of mass")
+        match (&b.mesh, b.density) {
+            (Some(_), Some(rho)) => {
+                self.positive(&format!("{key}.density"), rho, "density, kg/m³");
+                for (name, given) in [
+                    ("mass", b.mass.is_some()),
+                    ("inertia", b.inertia.is_some()),
+                    ("center_of_mass", b.center_of_mass != [0.0; 3]),
+                ] {
+                    if given {
+                        self.fail(
+                            format!("{key}.{name}"),
+                            format!(
+                                "a rigid body given by a mesh and a density gets its `{name}` from them: remove it"
+                            ),
+                        );
+                    }
+                }
             }
-            Some(j) => self.inertia(&format!("{key}.inertia"), j),
+            (Some(_), None) => {
+                self.fail(format!("{key}.density"), "a rigid body given by a mesh needs its density, kg/m³")
+            }
+            (None, Some(_)) => self.fail(format!("{key}.mesh"), "`density` goes with a `mesh` (the body's shape)"),
+            (None, None) => {
+                match b.mass {
+                    None => {
+                        self.fail(format!("{key}.mass"), "a rigid body needs its mass, kg (or a mesh and a density)")
+                    }
+                    Some(m) => self.positive(&format!("{key}.mass"), m, "mass, kg"),
+                }
+                self.vec3(&format!("{key}.center_of_mass"), &b.center_of_mass, "m");
+                match &b.inertia {
+                    None => self.fail(
+                        format!("{key}.inertia"),
+                        "a rigid body needs its inertia tensor about the centre of mass (or a mesh and a density)",
+                    ),
+                    Some(j) => self.inertia(&format!("{key}.inertia"), j),
+                }
+            }
         }
         self.unique_names(&format!("{key}.markers"), b.markers.iter().map(|m| m.name.as_str()));
         for (k, m) in b.markers.iter().enumerate() {
