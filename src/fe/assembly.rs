@@ -158,7 +158,7 @@ impl NodePattern {
 /// Mass m, first moment ∫ρ x dV and second moment ∫ρ x xᵀ dV of `mesh` at uniform
 /// `density` (kg/m³), from the consistent mass pattern: with the isoparametric geometry
 /// x = Σ N_a x_a these are Σ_ab m_ab, Σ_ab m_ab x_b and Σ_ab m_ab x_a x_bᵀ exactly.
-pub fn mass_properties(mesh: &Mesh, density: f64) -> Result<(f64, [f64; 3], [[f64; 3]; 3]), FeError> {
+pub fn mass_properties(mesh: &Mesh, density: f64) -> Result<MassProperties, FeError> {
     validate_elements(mesh)?;
     let mut kernels: [Option<Kernel>; 4] = Default::default();
     let (mut m, mut s, mut pi) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
@@ -181,7 +181,16 @@ pub fn mass_properties(mesh: &Mesh, density: f64) -> Result<(f64, [f64; 3], [[f6
             }
         }
     }
-    Ok((m, s, pi))
+    Ok(MassProperties { mass: m, first_moment: s, second_moment: pi })
+}
+
+/// A body's mass, first moment ∫ρ x dV (kg m) and second moment ∫ρ x xᵀ dV (kg m²), mesh
+/// coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassProperties {
+    pub mass: f64,
+    pub first_moment: [f64; 3],
+    pub second_moment: [[f64; 3]; 3],
 }
 
 /// Assembles mass pattern, stiffness, thermal stress coupling, heat capacity and

@@ -26,7 +26,7 @@ pub mod shape;
 mod spec;
 mod surface;
 
-pub use assembly::{assemble, mass_properties, validate_material};
+pub use assembly::{MassProperties, assemble, mass_properties, validate_material};
 pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
 pub use shape::vtk_cell;
 pub use spec::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};

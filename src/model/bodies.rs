@@ -10,15 +10,15 @@ use crate::reduction::{ReducedBody, Stage, file};
 use crate::scene::{BodyKindName, SystemScene, validate_system};
 use std::path::{Path, PathBuf};
 
+/// A rigid body's mass, centre of mass and inertia about it.
+type RigidMass = (f64, [f64; 3], [[f64; 3]; 3]);
+
 /// Mass, centre of mass and inertia about it (body axes = mesh coordinates) of a rigid body
 /// given by a mesh at uniform density.
-fn mass_properties(
-    mesh: &crate::fe::MeshSource,
-    density: f64,
-    base: &Path,
-) -> Result<(f64, [f64; 3], [[f64; 3]; 3]), String> {
+fn mass_properties(mesh: &crate::fe::MeshSource, density: f64, base: &Path) -> Result<RigidMass, String> {
     let mesh = crate::fe::build_mesh(mesh, base).map_err(|e| e.to_string())?;
-    let (m, s, pi) = crate::fe::mass_properties(&mesh, density).map_err(|e| e.to_string())?;
+    let p = crate::fe::mass_properties(&mesh, density).map_err(|e| e.to_string())?;
+    let (m, s, pi) = (p.mass, p.first_moment, p.second_moment);
     if !(m > 0.0) {
         return Err(format!("the mesh has no mass ({m} kg)"));
     }
