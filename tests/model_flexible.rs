@@ -470,9 +470,10 @@ fn heated_four_bar_motor_and_heating_work_is_the_change_of_energy() {
     use thermoflex::mechanism::Pose;
     use thermoflex::model::{Flow, Observer};
     use thermoflex::solver::GeneralizedAlpha;
+    /// Time, motor power, poses, v, p_T.
+    type Step = (f64, f64, Vec<Pose>, nalgebra::DVector<f64>, Vec<Vec<f64>>);
     struct Energy {
-        /// Per step: time, motor power, (poses, v, p_T).
-        steps: Vec<(f64, f64, Vec<Pose>, nalgebra::DVector<f64>, Vec<Vec<f64>>)>,
+        steps: Vec<Step>,
         power: usize,
     }
     impl Observer for Energy {
