@@ -460,17 +460,15 @@ step = 1e-3
     assert!(*rec.column("angle").unwrap().last().unwrap() < -0.1);
 }
 
-/// The heated four-bar with its heating on (damping off): the motor's work plus the work the
-/// heating does on the mechanics equals the change of kinetic and strain energy. The heating
-/// changes p_T, and with it the strain energy and (thermal inertia coupling) the kinetic
-/// energy at fixed q and v: its work over a step is E(q, v, p_T,k) − E(q, v, p_T,k−1),
-/// averaged over the step's two ends (second order), E = T + Σ U.
-#[test]
-fn heated_four_bar_motor_and_heating_work_is_the_change_of_energy() {
+/// The largest |W_motor + W_heating − ΔE| over a run of `text` at step `h` (E = T + Σ U), the
+/// swing of ΔE, and W_heating. The heating changes p_T, and with it the strain energy and
+/// (thermal inertia coupling) the kinetic energy at fixed q and v: its work over a step is
+/// E(q, v, p_T,k) − E(q, v, p_T,k−1), averaged over the step's two ends (second order).
+fn motor_and_heating_defect(text: &str, h: f64, cache: &Path) -> (f64, f64, f64) {
     use thermoflex::mechanism::Pose;
     use thermoflex::model::{Flow, Observer};
     use thermoflex::solver::GeneralizedAlpha;
-    /// Time, motor power, poses, v, p_T.
+    /// Time (NaN for a sample), motor power (NaN for a step), poses, v, p_T.
     type Step = (f64, f64, Vec<Pose>, nalgebra::DVector<f64>, Vec<Vec<f64>>);
     struct Energy {
         steps: Vec<Step>,
@@ -488,56 +486,72 @@ fn heated_four_bar_motor_and_heating_work_is_the_change_of_energy() {
             Ok(Flow::Continue)
         }
         fn on_sample(&mut self, row: &[f64]) -> Result<Flow, String> {
-            // every = 1: the sample of this step comes before its on_step; keep the power.
+            // With every = 1 each step's sample comes just before its on_step.
             self.steps.push((f64::NAN, row[self.power], Vec::new(), nalgebra::DVector::zeros(0), Vec::new()));
             Ok(Flow::Continue)
         }
     }
-    let text = scene_text("four_bar_heated.toml")
-        .replace("speed = 10.0", "speed = 40.0")
-        .replace("end_time = 1.0", "end_time = 0.5");
-    let defect = |h: f64| {
-        let model = model(&text.replace("step = 1e-3", &format!("step = {h:e}")), &temp_dir("four-bar-heat-work"));
-        let power = model.columns().iter().position(|c| c == "motor_power").unwrap();
-        let mut obs = Energy { steps: Vec::new(), power };
-        assert!(simulate(&model, &mut obs).completed());
-        // Pair each sample's power with the step's state.
-        let mut rows = Vec::new();
-        let mut p = f64::NAN;
-        for (t, pw, q, v, pt) in obs.steps {
-            if t.is_nan() {
-                p = pw;
-            } else {
-                rows.push((t, p, q, v, pt));
-            }
+    let text = text.replace("every = 10", "every = 1");
+    let model = model(&text, cache);
+    let mut model = model;
+    model.settings.step = h;
+    let power = model.columns().iter().position(|c| c == "motor_power").unwrap();
+    let mut obs = Energy { steps: Vec::new(), power };
+    assert!(simulate(&model, &mut obs).completed());
+    let mut rows = Vec::new();
+    let mut p = f64::NAN;
+    for (t, pw, q, v, pt) in obs.steps {
+        if t.is_nan() {
+            p = pw;
+        } else {
+            rows.push((t, p, q, v, pt));
         }
-        let mech = &model.mechanism;
-        let energy = |q: &[Pose], v: &nalgebra::DVector<f64>, pt: &[Vec<f64>]| {
-            let strain: f64 = model.flexible.iter().map(|(b, f)| f.strain_energy(&mech.config(*b, q, v, pt))).sum();
-            mech.kinetic_energy(q, v, pt) + strain
-        };
-        let (mut work, mut heat, mut worst, mut swing) = (0.0, 0.0, 0.0_f64, 0.0_f64);
-        let e0 = energy(&rows[0].2, &rows[0].3, &rows[0].4);
-        for k in 1..rows.len() {
-            let (a, b) = (&rows[k - 1], &rows[k]);
-            work += 0.5 * (a.1 + b.1) * (b.0 - a.0);
-            let at_b = energy(&b.2, &b.3, &b.4) - energy(&b.2, &b.3, &a.4);
-            let at_a = energy(&a.2, &a.3, &b.4) - energy(&a.2, &a.3, &a.4);
-            heat += 0.5 * (at_a + at_b);
-            let e = energy(&b.2, &b.3, &b.4);
-            worst = worst.max((work + heat - (e - e0)).abs());
-            swing = swing.max((e - e0).abs());
-        }
-        (worst, swing, heat)
+    }
+    let mech = &model.mechanism;
+    let energy = |q: &[Pose], v: &nalgebra::DVector<f64>, pt: &[Vec<f64>]| {
+        let strain: f64 = model.flexible.iter().map(|(b, f)| f.strain_energy(&mech.config(*b, q, v, pt))).sum();
+        mech.kinetic_energy(q, v, pt) + strain
     };
-    let (d1, swing, heat) = defect(2.5e-4);
-    let (d2, _, _) = defect(1.25e-4);
-    println!(
-        "heated four-bar at 40 rad/s: energy defect {d1:.3e} J (h = 2.5e-4), {d2:.3e} J (h = 1.25e-4), swing {swing:.3e} J, work of the heating {heat:.3e} J"
-    );
-    // Measured at h = 5e-4 and 2.5e-4: 2.4e-3 J and 4.6e-4 J of a 0.83 J swing, the heating
-    // doing 0.29 J: second order.
-    assert!(heat.abs() > 10.0 * d1, "the heating does work ({heat} J) well above the defect ({d1} J)");
-    assert!(d1 < 2e-3 * swing, "motor + heating work and energy differ by {d1} J of a {swing} J swing");
-    assert!(d2 < 0.4 * d1, "the defect falls when h halves: {d1} -> {d2}");
+    let (mut work, mut heat, mut worst, mut swing) = (0.0, 0.0, 0.0_f64, 0.0_f64);
+    let e0 = energy(&rows[0].2, &rows[0].3, &rows[0].4);
+    for k in 1..rows.len() {
+        let (a, b) = (&rows[k - 1], &rows[k]);
+        work += 0.5 * (a.1 + b.1) * (b.0 - a.0);
+        let at_b = energy(&b.2, &b.3, &b.4) - energy(&b.2, &b.3, &a.4);
+        let at_a = energy(&a.2, &a.3, &b.4) - energy(&a.2, &a.3, &a.4);
+        heat += 0.5 * (at_a + at_b);
+        let e = energy(&b.2, &b.3, &b.4);
+        worst = worst.max((work + heat - (e - e0)).abs());
+        swing = swing.max((e - e0).abs());
+    }
+    (worst, swing, heat)
+}
+
+/// The heated four-bar (c) and the heated twin slider-crank (e) with their heating on and
+/// damping off: the motor's work plus the heating's work on the mechanics equals the change
+/// of kinetic and strain energy, to the integrator's O(h²).
+#[test]
+fn heated_mechanisms_motor_and_heating_work_is_the_change_of_energy() {
+    let cases = [
+        // The four-bar's crank at 40 rad/s so that the links' inertia loads count.
+        (
+            scene_text("four_bar_heated.toml")
+                .replace("speed = 10.0", "speed = 40.0")
+                .replace("end_time = 1.0", "end_time = 0.5"),
+            2.5e-4,
+            "four-bar",
+        ),
+        (scene_text("twin_slider_crank.toml").replace("end_time = 0.2", "end_time = 0.1"), 1e-4, "twin slider-crank"),
+    ];
+    let cache = temp_dir("heat-work");
+    for (text, h, name) in cases {
+        let (d1, swing, heat) = motor_and_heating_defect(&text, h, &cache);
+        let (d2, _, _) = motor_and_heating_defect(&text, 0.5 * h, &cache);
+        println!(
+            "{name}: energy defect {d1:.3e} J (h = {h:e}), {d2:.3e} J (h/2), swing {swing:.3e} J, work of the heating {heat:.3e} J"
+        );
+        assert!(heat.abs() > 10.0 * d1, "{name}: the heating does work ({heat} J) well above the defect ({d1} J)");
+        assert!(d1 < 2e-3 * swing, "{name}: motor + heating work and energy differ by {d1} J of a {swing} J swing");
+        assert!(d2 < 0.4 * d1, "{name}: the defect falls when h halves: {d1} -> {d2}");
+    }
 }
