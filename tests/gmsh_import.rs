@@ -146,7 +146,9 @@ fn truncated_file_is_reported_with_its_line() {
     );
     let elems_at = line_of(&text, "$Elements");
     let cut = lines[..elems_at + 5].join("\n") + "\n";
-    assert!(import_error(&cut).contains("inside $Elements"));
+    // Cut inside a block: its count is more than the file's remaining lines.
+    let msg = import_error(&cut);
+    assert!(msg.contains("$Elements") && msg.contains("truncated"), "{msg}");
     // Garbage where a number belongs.
     let bad = text.replacen("$Nodes\n", "$Nodes\nx y z w\n", 1);
     let msg = import_error(&bad);
@@ -155,4 +157,26 @@ fn truncated_file_is_reported_with_its_line() {
     assert!(import_error("hello\n").contains("line 1"));
     assert!(import_error(&text.replacen("4.1 0 8", "4.1 1 8", 1)).contains("binary"));
     assert!(import_error(&text.replacen("4.1 0 8", "2.2 0 8", 1)).contains("only Gmsh 4.1"));
+}
+
+/// Absurd counts and tag numbers are errors naming the line, before anything is allocated
+/// for them: a negative or astronomically large element or node count, and an entity whose
+/// physical-tag count is larger than its line.
+#[test]
+fn absurd_counts_are_errors_with_their_line() {
+    let text = read_text("box_bar_hex20.msh");
+    let cases: [(&str, &str, &str); 5] = [
+        ("\n3 1 17 10\n", "\n3 1 17 -1\n", "expected a count >= 0, found -1"),
+        ("\n3 1 17 10\n", "\n3 1 17 1000000000000000\n", "only"),
+        ("\n27 128 1 128\n", "\n1000000000000000 128 1 128\n", "only"),
+        ("\n0 1 0 1\n", "\n0 1 0 1000000000000000\n", "only"),
+        ("\n1 0 -0.01 0.01 0 \n", "\n1 0 -0.01 0.01 1e30 \n", "physical tags, but the line has room for 0"),
+    ];
+    for (from, to, expected) in cases {
+        assert!(text.contains(from), "the file has `{}`", from.trim());
+        let bad = text.replacen(from, to, 1);
+        let msg = import_error(&bad);
+        let line = line_of(&bad, to.trim());
+        assert!(msg.contains(&format!("line {line}:")) && msg.contains(expected), "`{}`: {msg}", to.trim());
+    }
 }

@@ -22,7 +22,8 @@ pub fn read(path: &Path) -> Result<Mesh, FeError> {
 
 /// Parses the contents of a Gmsh 4.1 ASCII mesh file; `name` is used in error messages.
 pub fn parse(bytes: &[u8], name: &str) -> Result<Mesh, FeError> {
-    let mut r = Reader { bytes, pos: 0, line: 0, name: name.to_string() };
+    let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+    let mut r = Reader { bytes, pos: 0, line: 0, lines, name: name.to_string() };
     let file = r.sections()?;
     file.into_mesh(&r)
 }
@@ -81,6 +82,8 @@ struct Reader<'a> {
     bytes: &'a [u8],
     pos: usize,
     line: usize,
+    /// Lines in the file (an upper bound on what any count in it can describe).
+    lines: usize,
     name: String,
 }
 
@@ -128,6 +131,28 @@ impl<'a> Reader<'a> {
             return Err(self.err(ln, format!("expected at least {min} numbers in ${section}, found {}", v.len())));
         }
         Ok((ln, v))
+    }
+
+    /// A count read at line `ln` of items taking `per_item` lines each: non-negative, and
+    /// not more than the file's remaining lines can hold (a count of 1e15 is refused here,
+    /// before anything is allocated for it).
+    fn count(&self, ln: usize, what: &str, n: i64, per_item: usize) -> Result<usize, FeError> {
+        let left = self.lines.saturating_sub(self.line);
+        if n < 0 {
+            return Err(self.err(ln, format!("{what}: expected a count >= 0, found {n}")));
+        }
+        let n = n as usize;
+        if n.saturating_mul(per_item) > left {
+            return Err(self.err(
+                ln,
+                format!(
+                    "{what}: the count {n} needs {} lines, but only {left} lines are left in the file (it is truncated, or \
+                     the count is wrong)",
+                    n.saturating_mul(per_item)
+                ),
+            ));
+        }
+        Ok(n)
     }
 
     fn end(&mut self, section: &str, start: usize) -> Result<(), FeError> {
@@ -189,8 +214,8 @@ impl<'a> Reader<'a> {
     }
 
     fn physical_names(&mut self, start: usize, f: &mut File) -> Result<(), FeError> {
-        let (_, n) = self.numbers::<usize>("PhysicalNames", start, 1)?;
-        for _ in 0..n[0] {
+        let (ln, n) = self.numbers::<i64>("PhysicalNames", start, 1)?;
+        for _ in 0..self.count(ln, "$PhysicalNames", n[0], 1)? {
             let (ln, text) = self.line("PhysicalNames", start)?;
             let bad = || self.err(ln, format!("expected: dimension tag \"name\", found \"{}\"", clip(text)));
             let (head, name) = text.split_once('"').ok_or_else(bad)?;
@@ -205,17 +230,23 @@ impl<'a> Reader<'a> {
     }
 
     fn entities(&mut self, start: usize, f: &mut File) -> Result<(), FeError> {
-        let (_, counts) = self.numbers::<usize>("Entities", start, 4)?;
+        let (ln, counts) = self.numbers::<i64>("Entities", start, 4)?;
+        let counts = counts.iter().map(|&c| self.count(ln, "$Entities", c, 1)).collect::<Result<Vec<_>, _>>()?;
         for dim in 0..4 {
             for _ in 0..counts[dim] {
                 // Points: tag x y z nPhys phys…; others: tag 6×bbox nPhys phys… nBound bound….
                 let skip = if dim == 0 { 4 } else { 7 };
                 let (ln, v) = self.numbers::<f64>("Entities", start, skip + 1)?;
                 let tag = v[0] as i64;
-                let np = v[skip] as usize;
-                if v.len() < skip + 1 + np {
-                    return Err(self.err(ln, format!("entity {tag} lists {np} physical tags but the line is short")));
+                let room = v.len() - skip - 1;
+                let np = v[skip];
+                if !(np >= 0.0 && np.fract() == 0.0 && np <= room as f64) {
+                    return Err(self.err(
+                        ln,
+                        format!("entity {tag}: {np} physical tags, but the line has room for {room} (expected a count 0..={room})"),
+                    ));
                 }
+                let np = np as usize;
                 let phys: Vec<i64> = v[skip + 1..skip + 1 + np].iter().map(|&t| t as i64).collect();
                 f.entities.insert((dim as i64, tag), (phys, ln));
             }
@@ -224,10 +255,11 @@ impl<'a> Reader<'a> {
     }
 
     fn nodes(&mut self, start: usize, f: &mut File) -> Result<(), FeError> {
-        let (_, head) = self.numbers::<usize>("Nodes", start, 4)?;
-        for _ in 0..head[0] {
-            let (_, b) = self.numbers::<usize>("Nodes", start, 4)?;
-            let (parametric, n) = (b[2] != 0, b[3]);
+        let (hl, head) = self.numbers::<i64>("Nodes", start, 4)?;
+        for _ in 0..self.count(hl, "$Nodes blocks", head[0], 1)? {
+            let (bl, b) = self.numbers::<i64>("Nodes", start, 4)?;
+            // Each node takes two lines: its tag, then its coordinates.
+            let (parametric, n) = (b[2] != 0, self.count(bl, "$Nodes block", b[3], 2)?);
             let mut tags = Vec::with_capacity(n);
             for _ in 0..n {
                 let (_, t) = self.numbers::<usize>("Nodes", start, 1)?;
@@ -247,10 +279,11 @@ impl<'a> Reader<'a> {
     }
 
     fn elements(&mut self, start: usize, f: &mut File) -> Result<(), FeError> {
-        let (_, head) = self.numbers::<usize>("Elements", start, 4)?;
-        for _ in 0..head[0] {
+        let (hl, head) = self.numbers::<i64>("Elements", start, 4)?;
+        for _ in 0..self.count(hl, "$Elements blocks", head[0], 1)? {
             let (bl, b) = self.numbers::<i64>("Elements", start, 4)?;
-            let (dim, entity, ty, n) = (b[0], b[1], b[2], b[3]);
+            let (dim, entity, ty) = (b[0], b[1], b[2]);
+            let n = self.count(bl, "$Elements block", b[3], 1)?;
             let info = u32::try_from(ty)
                 .ok()
                 .and_then(element_type)
@@ -261,8 +294,8 @@ impl<'a> Reader<'a> {
                 )));
             }
             let nn = node_count_of(&info);
-            let mut block = Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n as usize) };
-            for _ in 0..n.max(0) {
+            let mut block = Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n) };
+            for _ in 0..n {
                 let (ln, v) = self.numbers::<usize>("Elements", start, 1)?;
                 if v.len() != nn + 1 {
                     return Err(self.err(
