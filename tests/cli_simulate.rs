@@ -178,3 +178,17 @@ fn general_scene_with_flexible_bodies_writes_their_pictures_and_reuses_them() {
     let said = String::from_utf8_lossy(&second.stdout);
     assert_eq!(said.matches("unchanged, loaded").count(), 2, "{said}");
 }
+
+#[test]
+fn a_tiny_step_is_refused_and_a_long_run_reports_progress_without_a_terminal() {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/four_bar_rigid.toml");
+    let run = simulate(&[scene.to_str().unwrap(), "--step", "1e-12"], &temp("tiny-step"));
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("--step") && err.contains("1.00e12 steps"), "{err}");
+    // 10 000 steps with stderr not a terminal: a progress line every tenth.
+    let run = simulate(&[scene.to_str().unwrap(), "--step", "1e-4"], &temp("progress"));
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("simulate four_bar_rigid: 50%") && err.contains("100%"), "{err}");
+}

@@ -410,6 +410,18 @@ impl Checker {
         if v.step.is_finite() && v.end_time.is_finite() && v.step > v.end_time && v.end_time > 0.0 {
             self.fail("solver.step", format!("expected step <= end_time = {} s, got {} s", v.end_time, v.step));
         }
+        // Beyond 1e9 steps (hours of computing) a step is a typo, not a plan.
+        if v.step > 0.0 && v.end_time / v.step > 1e9 {
+            self.fail(
+                "solver.step",
+                format!(
+                    "{} s to end_time = {} s is {:.2e} steps, more than 1e9: raise the step or shorten the run",
+                    v.step,
+                    v.end_time,
+                    v.end_time / v.step
+                ),
+            );
+        }
         if self.finite("solver.rho_inf", v.rho_inf, "spectral radius ρ∞") && !(0.0..=1.0).contains(&v.rho_inf) {
             self.fail("solver.rho_inf", format!("expected 0 <= ρ∞ <= 1, got {}", v.rho_inf));
         }

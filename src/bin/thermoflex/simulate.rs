@@ -57,6 +57,10 @@ pub fn run(args: Args) -> Result<(), String> {
     run_model(&args, general, vec![rod])
 }
 
+/// The most steps a run may take (about 3 h at 10 µs per step): beyond it a step or end
+/// time is a typo, not a plan.
+const MAX_STEPS: f64 = 1e9;
+
 /// A general (format 2) scene: the library's run with its files and a progress bar.
 fn run_system(args: &Args, mut scene: SystemScene, base: &Path) -> Result<(), String> {
     if args.body.is_some() {
@@ -113,6 +117,15 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
     if let Some(h) = args.step {
         scene.solver.step = h;
     }
+    let steps = scene.solver.end_time / scene.solver.step;
+    if steps > MAX_STEPS {
+        let what = if args.step.is_some() || args.end_time.is_some() { "--step / --end-time" } else { "solver.step" };
+        return Err(format!(
+            "{what}: {} s to an end time of {} s is {steps:.2e} steps, more than {MAX_STEPS:.0e} (hours of computing): \
+             raise the step or shorten the run",
+            scene.solver.step, scene.solver.end_time
+        ));
+    }
     let out = output_folder(args, &scene.name)?;
     let model = build_system(&scene, &reduced).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     let mut files = RunFiles::new(&out, scene.output.plots);
@@ -125,7 +138,7 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
     let mut contours = TemperatureContours::new(&out, plane);
     let mut pictures: (Option<&mut VtkSeries>, Option<&mut TemperatureContours>) =
         (scene.output.vtk.then_some(&mut vtk), scene.output.plots.then_some(&mut contours));
-    let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"));
+    let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"), 0);
     let report = simulate(&model, &mut (&mut files, (&mut pictures, &mut progress)));
     progress.0.finish_and_clear();
     let per_step = 1e6 * report.wall_s / report.steps.max(1) as f64;
@@ -154,12 +167,19 @@ fn output_folder(args: &Args, name: &str) -> Result<PathBuf, String> {
 }
 
 /// A progress bar over the steps.
-struct Progress(indicatif::ProgressBar);
+/// A progress bar over the steps on a terminal; elsewhere (a log, CI) a line every tenth of
+/// the run, so that a long run is never silent.
+struct Progress(indicatif::ProgressBar, usize);
 
 impl Observer for Progress {
-    fn on_step(&mut self, _: &Model, _: &GeneralizedAlpha, step: usize) -> Result<Flow, String> {
+    fn on_step(&mut self, m: &Model, s: &GeneralizedAlpha, step: usize) -> Result<Flow, String> {
         if step % 64 == 0 {
             self.0.set_position(step as u64);
+        }
+        let n = m.settings.n_steps();
+        if self.0.is_hidden() && n >= 10_000 && step > 0 && step % (n / 10) == 0 {
+            self.1 += 10;
+            eprintln!("simulate {}: {}% (t = {:.4} s of {} s)", m.name, self.1, s.time(), m.settings.end_time);
         }
         Ok(Flow::Continue)
     }
