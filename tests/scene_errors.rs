@@ -233,3 +233,14 @@ fn gmsh_path_is_resolved_against_the_scene_directory() {
     assert_eq!(scene.body.mesh.gmsh_path(&base), Some(dir.join("rod.msh")));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn mode_counts_and_names_are_checked_where_they_are_written() {
+    let e = error_of("thermal_modes = 6", "thermal_modes = 100000");
+    check(&e, "reduction.thermal_modes", &["at most 1000", "100000"]);
+    let e = error_of("structural_modes = 8", "structural_modes = 100000");
+    check(&e, "reduction.structural_modes", &["at most 1000"]);
+    // A name starts with a letter, as the docs say.
+    let e = error_of("name = \"slider_crank_heated\"", "name = \"_hidden\"");
+    check(&e, "name", &["starting with a letter", "`_hidden`"]);
+}

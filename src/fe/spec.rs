@@ -32,7 +32,8 @@ pub enum MeshSource {
         #[serde(default)]
         element: ElementKind,
     },
-    /// A Gmsh 4.1 `.msh` file (ASCII or binary); physical groups name face and node sets.
+    /// A Gmsh 4.1 ASCII `.msh` file (binary ones are refused); physical groups name face
+    /// and node sets.
     /// A relative path is relative to the scene file.
     Gmsh { path: String },
 }

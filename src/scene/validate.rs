@@ -23,6 +23,9 @@ pub(super) fn issues(scene: &Scene) -> Vec<Issue> {
     c.issues
 }
 
+/// The most fixed-interface modes of each family a scene may ask for.
+const MAX_MODES: usize = 1000;
+
 #[derive(Default)]
 pub(super) struct Checker {
     pub issues: Vec<Issue>,
@@ -104,7 +107,7 @@ impl Checker {
 
     /// The scene's `name`: an identifier (the FMU's model identifier, the output folder).
     pub(super) fn scene_name(&mut self, name: &str) {
-        let ident = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        let ident = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !ident {
             self.fail(
@@ -369,6 +372,15 @@ impl Checker {
     }
 
     fn reduction_and_effects(&mut self, s: &Scene) {
+        // A bound, so that a typo (100000) is an error here, not minutes of eigensolver.
+        for (key, n) in [
+            ("reduction.structural_modes", s.reduction.structural_modes),
+            ("reduction.thermal_modes", s.reduction.thermal_modes),
+        ] {
+            if n > MAX_MODES {
+                self.fail(key, format!("expected at most {MAX_MODES} modes, got {n}"));
+            }
+        }
         self.non_negative("reduction.damping_ratio", s.reduction.damping_ratio, "modal damping ratio ζ");
         for (k, &tau) in s.reduction.thermal_time_scales.iter().enumerate() {
             self.positive(&format!("reduction.thermal_time_scales[{k}]"), tau, "thermal time scale τ, s");
