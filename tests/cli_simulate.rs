@@ -192,3 +192,44 @@ fn a_tiny_step_is_refused_and_a_long_run_reports_progress_without_a_terminal() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("simulate four_bar_rigid: 50%") && err.contains("100%"), "{err}");
 }
+
+/// Ctrl-C during a run keeps its output: the history so far, the summary (not completed,
+/// the interruption named) and the flexible bodies' PVD over the frames written. A second
+/// run into the same folder leaves no frames of the first beside its own.
+#[test]
+fn an_interrupted_run_keeps_its_output_and_a_rerun_leaves_no_stale_frames() {
+    let out = temp("interrupted");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cantilever_heated.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_thermoflex"))
+        .args(["simulate", scene.to_str().unwrap(), "--end-time", "1000", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is stepping (its first VTK frame is written), then interrupt it.
+    let first = out.join("vtk").join("bar_0000.vtu");
+    let t0 = std::time::Instant::now();
+    while !first.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    // SAFETY: sending a signal to our own child process.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "an interrupted run exits non-zero");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary written")).unwrap();
+    assert_eq!(summary["completed"], false);
+    assert!(summary["error"].as_str().unwrap().contains("interrupted"), "{summary}");
+    let h = read_history(&out.join("history.csv")).unwrap();
+    assert!(h.column("time").unwrap().len() > 1);
+    let frames = thermoflex::output::vtk::read_pvd(&out.join("bar.pvd")).unwrap();
+    assert!(!frames.is_empty());
+    // A short rerun into the same folder: its frames only.
+    let rerun = simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &out);
+    assert!(rerun.status.success(), "{}", String::from_utf8_lossy(&rerun.stderr));
+    let frames = thermoflex::output::vtk::read_pvd(&out.join("bar.pvd")).unwrap();
+    let files = std::fs::read_dir(out.join("vtk")).unwrap().count();
+    assert_eq!(files, frames.len(), "the vtk folder holds this run's frames only");
+}

@@ -35,6 +35,21 @@ impl Observer for VtkSeries {
         if !model.flexible.is_empty() {
             let vtk = self.dir.join("vtk");
             std::fs::create_dir_all(&vtk).map_err(|e| format!("cannot create {}: {e}", vtk.display()))?;
+            // Frames of an earlier run into the same folder would sit beside this run's PVD.
+            let names: Vec<String> =
+                model.flexible.iter().map(|(b, _)| format!("{}_", model.bodies[*b].name)).collect();
+            for entry in std::fs::read_dir(&vtk).map_err(|e| format!("cannot list {}: {e}", vtk.display()))?.flatten() {
+                let file = entry.file_name().to_string_lossy().into_owned();
+                let stale = file.ends_with(".vtu")
+                    && names.iter().any(|n| {
+                        file.strip_prefix(n.as_str())
+                            .is_some_and(|r| r[..r.len() - 4].chars().all(|c| c.is_ascii_digit()))
+                    });
+                if stale {
+                    std::fs::remove_file(entry.path())
+                        .map_err(|e| format!("cannot remove {}: {e}", entry.path().display()))?;
+                }
+            }
         }
         Ok(())
     }

@@ -127,3 +127,23 @@ pub fn reduce_with_bar(scene: &Scene, base: &Path) -> Result<(ReducedBody, Reduc
     bar.finish();
     result.map_err(|e| e.to_string())
 }
+
+/// Set by the first Ctrl-C (SIGINT); a run checks it after every step and stops cleanly, so
+/// that what it computed is written (a second Ctrl-C kills the process as usual).
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+extern "C" fn on_sigint(_: libc::c_int) {
+    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
+    // SAFETY: restoring the default action is async-signal-safe.
+    unsafe {
+        libc::signal(libc::SIGINT, libc::SIG_DFL);
+    }
+}
+
+/// Catch the first Ctrl-C (see [`INTERRUPTED`]).
+pub fn catch_interrupt() {
+    // SAFETY: the handler only stores an atomic and resets the disposition.
+    unsafe {
+        libc::signal(libc::SIGINT, on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t);
+    }
+}

@@ -3,8 +3,8 @@
 //! * `thermoflex reduce [SCENE] [--out DIR]` — build and save the reduced body, with a report.
 //! * `thermoflex simulate [SCENE] [--out DIR]` — the monolithic run: histories, VTK, plots.
 //! * `thermoflex fmu [SCENE] -o X.fmu [--body FILE]` — package the scene's body as an FMU.
-//! * `thermoflex check [SCENE] [--out DIR]` — the rod FMU in an external crank-slider loop
-//!   against the monolithic solver; exits non-zero when they disagree.
+//! * `thermoflex check [SCENE] [--out DIR]` — each flexible body as its FMU in a host of
+//!   penalty joints against the monolithic solver; exits non-zero when they disagree.
 //! * `thermoflex study [SCENE] [--out DIR] [--quick]` — what accuracy costs in time.
 //!
 //! With no SCENE every command uses the built-in default scene (the spatial slider-crank
@@ -39,7 +39,7 @@ enum Command {
     Simulate(simulate::Args),
     /// Reduce a scene (or load a body file) and package it as an FMI 2.0 FMU.
     Fmu(fmu::Args),
-    /// Run the scene's FMU in an external crank-slider loop and compare with the monolithic solver.
+    /// Run each flexible body as its FMU in a co-simulation host and compare with the monolithic solver.
     Check(check::Args),
     /// What accuracy costs in time: sweep basis and step, errors against a reference and the full FE model.
     Study(study::Args),

@@ -139,6 +139,7 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
     let mut pictures: (Option<&mut VtkSeries>, Option<&mut TemperatureContours>) =
         (scene.output.vtk.then_some(&mut vtk), scene.output.plots.then_some(&mut contours));
     let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"), 0);
+    common::catch_interrupt();
     let report = simulate(&model, &mut (&mut files, (&mut pictures, &mut progress)));
     progress.0.finish_and_clear();
     let per_step = 1e6 * report.wall_s / report.steps.max(1) as f64;
@@ -180,6 +181,9 @@ impl Observer for Progress {
         if self.0.is_hidden() && n >= 10_000 && step > 0 && step % (n / 10) == 0 {
             self.1 += 10;
             eprintln!("simulate {}: {}% (t = {:.4} s of {} s)", m.name, self.1, s.time(), m.settings.end_time);
+        }
+        if common::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(format!("interrupted (Ctrl-C) at t = {:.6} s", s.time()));
         }
         Ok(Flow::Continue)
     }
