@@ -233,3 +233,31 @@ fn an_interrupted_run_keeps_its_output_and_a_rerun_leaves_no_stale_frames() {
     let files = std::fs::read_dir(out.join("vtk")).unwrap().count();
     assert_eq!(files, frames.len(), "the vtk folder holds this run's frames only");
 }
+
+/// Two runs into one folder at once: the second is refused while the first runs, naming it.
+#[test]
+fn two_runs_into_one_folder_at_once_are_refused() {
+    let out = temp("two-at-once");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cantilever_heated.toml");
+    let mut first = Command::new(env!("CARGO_BIN_EXE_thermoflex"))
+        .args(["simulate", scene.to_str().unwrap(), "--end-time", "1000", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !out.join(".thermoflex-run.lock").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &out);
+    // SAFETY: stopping our own child process.
+    unsafe { libc::kill(first.id() as libc::pid_t, libc::SIGINT) };
+    let _ = first.wait();
+    assert!(!second.status.success());
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(err.contains("another thermoflex run") && err.contains(&first.id().to_string()), "{err}");
+    // Once the first has stopped, the folder is free again.
+    assert!(!out.join(".thermoflex-run.lock").exists(), "the lock is removed when the run ends");
+    assert!(simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &out).status.success());
+}

@@ -147,3 +147,44 @@ pub fn catch_interrupt() {
         libc::signal(libc::SIGINT, on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t);
     }
 }
+
+/// An output folder held by one run: `.thermoflex-run.lock` with the process id, created
+/// exclusively and removed when the guard drops. A lock left by a process that no longer
+/// runs (killed) is taken over.
+pub struct FolderLock(PathBuf);
+
+impl FolderLock {
+    pub fn take(dir: &Path) -> Result<FolderLock, String> {
+        let path = dir.join(".thermoflex-run.lock");
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(mut f) => {
+                    use std::io::Write;
+                    let _ = write!(f, "{}", std::process::id());
+                    return Ok(FolderLock(path));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let pid: Option<i32> = std::fs::read_to_string(&path).ok().and_then(|t| t.trim().parse().ok());
+                    // SAFETY: signal 0 only asks whether the process exists.
+                    let alive = pid.is_some_and(|p| p > 0 && unsafe { libc::kill(p, 0) } == 0);
+                    if alive {
+                        return Err(format!(
+                            "another thermoflex run (process {}) is writing to {}: wait for it, or give another --out",
+                            pid.unwrap_or(0),
+                            dir.display()
+                        ));
+                    }
+                    let _ = std::fs::remove_file(&path);
+                }
+                Err(e) => return Err(format!("cannot lock {}: {e}", dir.display())),
+            }
+        }
+        Err(format!("cannot lock {}", dir.display()))
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}

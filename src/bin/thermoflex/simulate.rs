@@ -127,6 +127,7 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
         ));
     }
     let out = output_folder(args, &scene.name)?;
+    let _lock = common::FolderLock::take(&out)?;
     let model = build_system(&scene, &reduced).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     let mut files = RunFiles::new(&out, scene.output.plots);
     let mut vtk = VtkSeries::new(&out, scene.output.vtk_frames);
