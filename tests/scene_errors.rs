@@ -244,3 +244,11 @@ fn mode_counts_and_names_are_checked_where_they_are_written() {
     let e = error_of("name = \"slider_crank_heated\"", "name = \"_hidden\"");
     check(&e, "name", &["starting with a letter", "`_hidden`"]);
 }
+
+#[test]
+fn absurd_material_constants_are_refused_at_their_key() {
+    let e = error_of("youngs_modulus = 200e9", "youngs_modulus = 1e300");
+    check(&e, "body.material.youngs_modulus", &["at most 1e13"]);
+    let e = error_of("density = 7870.0", "density = 1e300");
+    check(&e, "body.material.density", &["at most 1e5"]);
+}

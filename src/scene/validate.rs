@@ -189,6 +189,22 @@ impl Checker {
             m.reference_temperature,
             "absolute reference temperature T_ref, K",
         );
+        // Far outside any solid's range a constant is a typo, and it would fail only late,
+        // as a residual of inf after minutes of eigensolver (the bounds are some 10× beyond
+        // the stiffest, densest, most conductive real materials).
+        let bounds = [
+            ("youngs_modulus", m.youngs_modulus.abs(), 1e13, "Pa; diamond is 1.2e12"),
+            ("density", m.density.abs(), 1e5, "kg/m³; osmium is 2.3e4"),
+            ("conductivity", m.conductivity.abs(), 1e5, "W/(m K); diamond is 2.2e3"),
+            ("specific_heat", m.specific_heat.abs(), 1e6, "J/(kg K); hydrogen is 1.4e4"),
+            ("expansion", m.expansion.abs(), 1e-2, "1/K; plastics are 2e-4"),
+            ("reference_temperature", m.reference_temperature.abs(), 1e4, "K"),
+        ];
+        for (name, v, max, note) in bounds {
+            if v.is_finite() && v > max {
+                self.fail(format!("{k}.{name}"), format!("expected at most {max:e} ({note}), got {v:e}"));
+            }
+        }
     }
 
     fn faces(&mut self, key: &str, f: &FaceSelection) {
