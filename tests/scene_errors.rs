@@ -252,3 +252,13 @@ fn absurd_material_constants_are_refused_at_their_key() {
     let e = error_of("density = 7870.0", "density = 1e300");
     check(&e, "body.material.density", &["at most 1e5"]);
 }
+
+#[test]
+fn meshes_too_large_to_build_are_refused_before_building() {
+    let t0 = std::time::Instant::now();
+    let e = error_of("axial_divisions = 30", "axial_divisions = 1000000");
+    check(&e, "body.mesh.axial_divisions", &["more than 2e6", "fewer divisions"]);
+    let e = error_of("section_divisions = 1", "section_divisions = 300");
+    assert!(e.contains("more than 2e6"), "{e}");
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "refused at once");
+}

@@ -23,6 +23,9 @@ pub(super) fn issues(scene: &Scene) -> Vec<Issue> {
     c.issues
 }
 
+/// The most nodes a generated mesh may have (its upper estimate): some 6e6 structural dofs.
+const MAX_NODES: f64 = 2e6;
+
 /// The most fixed-interface modes of each family a scene may ask for.
 const MAX_MODES: usize = 1000;
 
@@ -145,6 +148,32 @@ impl Checker {
     }
 
     fn mesh(&mut self, m: &MeshSource) {
+        // An upper estimate of the generated mesh's node count, checked before anything is
+        // built: a count of a million divisions would otherwise fail only after a minute, as
+        // a failed allocation.
+        let estimate = |cells: f64, per_cell: f64| cells * per_cell;
+        let (nodes, key) = match m {
+            MeshSource::BoxBar { divisions: [x, y, z], .. } => {
+                (estimate((*x as f64 + 1.0) * (*y as f64 + 1.0) * (*z as f64 + 1.0), 4.0), "body.mesh.divisions")
+            }
+            MeshSource::RoundBar { axial_divisions, section_divisions, .. } => {
+                let n = *section_divisions as f64;
+                (
+                    estimate((12.0 * n * n + 8.0 * n + 1.0) * (*axial_divisions as f64 + 1.0), 4.0),
+                    "body.mesh.axial_divisions",
+                )
+            }
+            MeshSource::Gmsh { .. } => (0.0, ""),
+        };
+        if nodes > MAX_NODES {
+            self.fail(
+                key,
+                format!(
+                    "the generated mesh would have up to {nodes:.1e} nodes, more than {MAX_NODES:.0e} (its reduction would \
+                     need tens of GB): use fewer divisions"
+                ),
+            );
+        }
         match m {
             MeshSource::BoxBar { length, width, height, divisions, .. } => {
                 self.positive("body.mesh.length", *length, "bar length, m");
