@@ -180,3 +180,16 @@ fn absurd_counts_are_errors_with_their_line() {
         assert!(msg.contains(&format!("line {line}:")) && msg.contains(expected), "`{}`: {msg}", to.trim());
     }
 }
+
+#[test]
+fn a_nan_coordinate_is_an_error_with_its_line() {
+    let text = read_text("box_bar_hex20.msh");
+    // The first node's coordinates: the line after the first block's single tag line(s).
+    let nodes_at = line_of(&text, "$Nodes");
+    let lines: Vec<&str> = text.lines().collect();
+    let first_coordinates = (nodes_at + 1..lines.len()).find(|&i| lines[i].split_whitespace().count() == 3).unwrap();
+    let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    edited[first_coordinates] = "nan 0 0".into();
+    let msg = import_error(&(edited.join("\n") + "\n"));
+    assert!(msg.contains(&format!("line {}:", first_coordinates + 1)) && msg.contains("not a finite number"), "{msg}");
+}

@@ -270,6 +270,9 @@ impl<'a> Reader<'a> {
                 if x.len() > 3 && !parametric {
                     return Err(self.err(ln, "node coordinates: expected x y z"));
                 }
+                if let Some(bad) = x[..3].iter().find(|v| !v.is_finite()) {
+                    return Err(self.err(ln, format!("node {tag}: coordinate {bad} is not a finite number")));
+                }
                 if f.nodes.insert(tag, [x[0], x[1], x[2]]).is_some() {
                     return Err(self.err(ln, format!("node tag {tag} is defined twice")));
                 }
