@@ -261,3 +261,26 @@ fn two_runs_into_one_folder_at_once_are_refused() {
     assert!(!out.join(".thermoflex-run.lock").exists(), "the lock is removed when the run ends");
     assert!(simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &out).status.success());
 }
+
+/// A body deformed far beyond the small-deformation range says so (stderr and summary); the
+/// default scene does not.
+#[test]
+fn a_body_outside_the_linear_range_is_warned_about() {
+    let dir = temp("soft-rod");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = thermoflex::scene::DEFAULT_SCENE.replacen("youngs_modulus = 200e9", "youngs_modulus = 1e5", 1);
+    let scene = dir.join("soft_rod.toml");
+    std::fs::write(&scene, text.replacen("name = \"slider_crank_heated\"", "name = \"soft_rod\"", 1)).unwrap();
+    let out = dir.join("out");
+    let run = simulate(&[scene.to_str().unwrap(), "--end-time", "0.02"], &out);
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("warning: body `rod`") && err.contains("small-deformation range"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["warnings"].as_array().map(|w| w.len()), Some(1), "{summary}");
+    let stiff = temp("stiff-rod");
+    assert!(simulate(&["--end-time", "0.01"], &stiff).status.success());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(stiff.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["warnings"].as_array().map(|w| w.len()), Some(0), "{summary}");
+}

@@ -18,12 +18,28 @@ pub struct RunFiles {
     columns: Vec<String>,
     units: Vec<String>,
     rows: Vec<Vec<f64>>,
+    /// Per flexible body: the largest elastic displacement seen, relative to its size.
+    deformation: Vec<f64>,
 }
+
+/// Elastic displacements above this fraction of a body's size are outside the range a linear
+/// reduced body is valid in: the terms it neglects (geometric stiffening, the rotation of the
+/// cross-sections in the strain) grow with the square of that fraction. The run warns. (The
+/// default rod's start-up vibration reaches 0.02.)
+pub const LINEAR_RANGE: f64 = 0.05;
 
 impl RunFiles {
     /// Files into `dir` (which must exist); PNG plots when `plots`.
     pub fn new(dir: &Path, plots: bool) -> Self {
-        RunFiles { dir: dir.to_path_buf(), plots, csv: None, columns: Vec::new(), units: Vec::new(), rows: Vec::new() }
+        RunFiles {
+            dir: dir.to_path_buf(),
+            plots,
+            csv: None,
+            columns: Vec::new(),
+            units: Vec::new(),
+            rows: Vec::new(),
+            deformation: Vec::new(),
+        }
     }
 
     /// The samples seen so far.
@@ -34,6 +50,23 @@ impl RunFiles {
     /// The column names.
     pub fn columns(&self) -> &[String] {
         &self.columns
+    }
+
+    /// Warnings about the run (a flexible body deformed beyond the linear range).
+    pub fn warnings(&self, model: &Model) -> Vec<String> {
+        model
+            .flexible
+            .iter()
+            .zip(&self.deformation)
+            .filter(|(_, d)| **d > LINEAR_RANGE)
+            .map(|((b, _), d)| {
+                format!(
+                    "body `{}`: elastic displacements reach {d:.2} of its size, outside the small-deformation range \
+                     (up to {LINEAR_RANGE}) a linear reduced body is valid in: its answers are not to be trusted",
+                    model.bodies[*b].name
+                )
+            })
+            .collect()
     }
 
     fn write_plots(&self, model: &Model) -> Result<(), String> {
@@ -56,12 +89,44 @@ impl RunFiles {
 }
 
 impl Observer for RunFiles {
-    fn on_start(&mut self, _: &Model, columns: &[String], units: &[&str]) -> Result<(), String> {
+    fn on_start(&mut self, model: &Model, columns: &[String], units: &[&str]) -> Result<(), String> {
         let names: Vec<&str> = columns.iter().map(String::as_str).collect();
         self.csv = Some(HistoryWriter::create(&self.dir.join("history.csv"), &names).map_err(|e| e.to_string())?);
         self.columns = columns.to_vec();
         self.units = units.iter().map(|u| u.to_string()).collect();
+        self.deformation = vec![0.0; model.flexible.len()];
         Ok(())
+    }
+
+    fn on_step(
+        &mut self,
+        model: &Model,
+        solver: &crate::solver::GeneralizedAlpha,
+        step: usize,
+    ) -> Result<Flow, String> {
+        // At the sample steps: the largest nodal elastic displacement of each flexible body
+        // (its nodes' displacement from the undeformed body at the current pose).
+        let every = model.settings.every.max(1);
+        if step % every != 0 {
+            return Ok(Flow::Continue);
+        }
+        for (k, (b, body)) in model.flexible.iter().enumerate() {
+            let c = solver.config(*b);
+            let a = c.rot.to_rotation_matrix();
+            let nodes = &body.field().nodes;
+            let (lo, hi) = nodes.iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
+                (std::array::from_fn(|i| lo[i].min(p[i])), std::array::from_fn(|i| hi[i].max(p[i])))
+            });
+            let size = (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
+            let worst = body
+                .nodal_positions(&c)
+                .iter()
+                .zip(nodes)
+                .map(|(p, x)| (nalgebra::Vector3::from(*p) - (c.r + a * nalgebra::Vector3::from(*x))).norm())
+                .fold(0.0, f64::max);
+            self.deformation[k] = self.deformation[k].max(worst / size);
+        }
+        Ok(Flow::Continue)
     }
 
     fn on_sample(&mut self, row: &[f64]) -> Result<Flow, String> {
@@ -115,6 +180,7 @@ impl Observer for RunFiles {
                 "max_iterations_in_step": report.max_iterations_in_step,
             },
             "probes": columns,
+            "warnings": self.warnings(model),
             "files": { "history": "history.csv" },
         });
         let path = self.dir.join("summary.json");

@@ -154,6 +154,9 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
             println!("  {name:<26} {v:>14.6e}");
         }
     }
+    for w in files.warnings(&model) {
+        eprintln!("warning: {w}");
+    }
     println!("  wrote {}", out.display());
     match report.failure {
         None => Ok(()),
