@@ -15,7 +15,7 @@ fn cube(kind: ElementKind) -> Mesh {
 
 fn element_error(r: Result<thermoflex::fe::FeModel, FeError>) -> (usize, String) {
     match r {
-        Err(FeError::Element { element, message }) => (element, message),
+        Err(FeError::Element { element, message, .. }) => (element, message),
         Err(e) => panic!("expected an element error, got {e}"),
         Ok(_) => panic!("expected an element error, got a model"),
     }

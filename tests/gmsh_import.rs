@@ -193,3 +193,32 @@ fn a_nan_coordinate_is_an_error_with_its_line() {
     let msg = import_error(&(edited.join("\n") + "\n"));
     assert!(msg.contains(&format!("line {}:", first_coordinates + 1)) && msg.contains("not a finite number"), "{msg}");
 }
+
+/// A bad element of a Gmsh file is named by its tag and line in the file, not by an
+/// internal index.
+#[test]
+fn a_bad_element_is_named_by_its_file_tag_and_line() {
+    let text = read_text("box_bar_hex20.msh");
+    let lines: Vec<&str> = text.lines().collect();
+    let block = line_of(&text, "3 1 17 10"); // 1-based line of the volume block's header
+    let first = block; // 0-based index of the block's first element line
+    let mut fields: Vec<String> = lines[first].split_whitespace().map(String::from).collect();
+    let tag = fields[0].clone();
+    // Swap the two end faces' corners (nodes 1-4 with 5-8): an inside-out hexahedron.
+    for k in 1..=4 {
+        fields.swap(k, k + 4);
+    }
+    let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    edited[first] = fields.join(" ");
+    // The mesh reads; its assembly finds the element inverted.
+    let dir = std::env::temp_dir().join(format!("thermoflex_gmsh_inverted_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("inverted.msh"), edited.join("\n") + "\n").unwrap();
+    let mesh = build_mesh(&MeshSource::Gmsh { path: "inverted.msh".into() }, &dir).expect("the file parses");
+    let msg = match thermoflex::fe::assemble(&mesh, &thermoflex::fe::Material::steel()) {
+        Ok(_) => panic!("an inverted element was accepted"),
+        Err(e) => e.to_string(),
+    };
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(msg.contains(&format!("element {tag} (")) && msg.contains(&format!("line {})", first + 1)), "{msg}");
+}

@@ -42,8 +42,12 @@ pub fn validate_elements(mesh: &Mesh) -> Result<(), FeError> {
     let mut kernels: [Option<Kernel>; 4] = Default::default();
     let mut x = Vec::with_capacity(20);
     for (e, el) in mesh.elements.iter().enumerate() {
-        let err =
-            |message: String| FeError::Element { element: e, message: format!("{message}; nodes {:?}", el.nodes) };
+        let name = mesh.element_origins.get(e).cloned().unwrap_or_else(|| e.to_string());
+        let err = |message: String| FeError::Element {
+            element: e,
+            name: name.clone(),
+            message: format!("{message}; nodes {:?}", el.nodes),
+        };
         if el.nodes.len() != node_count(el.kind) {
             return Err(err(format!("{:?} needs {} nodes, has {}", el.kind, node_count(el.kind), el.nodes.len())));
         }

@@ -297,7 +297,8 @@ impl<'a> Reader<'a> {
                 )));
             }
             let nn = node_count_of(&info);
-            let mut block = Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n) };
+            let mut block =
+                Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n), tags: Vec::with_capacity(n) };
             for _ in 0..n {
                 let (ln, v) = self.numbers::<usize>("Elements", start, 1)?;
                 if v.len() != nn + 1 {
@@ -307,6 +308,7 @@ impl<'a> Reader<'a> {
                     ));
                 }
                 block.elements.push((v[1..].to_vec(), ln));
+                block.tags.push(v[0]);
             }
             f.blocks.push(block);
         }
@@ -329,6 +331,8 @@ struct Block {
     line: usize,
     /// Node tags and line of each element.
     elements: Vec<(Vec<usize>, usize)>,
+    /// The file's tag of each element.
+    tags: Vec<usize>,
 }
 
 #[derive(Default)]
@@ -393,8 +397,9 @@ impl File {
         let mut mesh = Mesh { nodes, ..Default::default() };
         for b in &self.blocks {
             if let TypeInfo::Volume(kind) = b.info {
-                for (tags, _) in &b.elements {
+                for ((tags, ln), tag) in b.elements.iter().zip(&b.tags) {
                     mesh.elements.push(Element { kind, nodes: tags.iter().map(|t| used[t]).collect() });
+                    mesh.element_origins.push(format!("{tag} ({}, line {ln})", r.name));
                 }
             }
         }

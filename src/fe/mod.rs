@@ -69,6 +69,9 @@ pub struct Mesh {
     pub face_sets: std::collections::BTreeMap<String, Vec<Face>>,
     /// Named sets of nodes.
     pub node_sets: std::collections::BTreeMap<String, Vec<usize>>,
+    /// Where each element came from, for messages (a Gmsh file's element tag and line);
+    /// empty for a generated mesh, whose elements are named by their index.
+    pub element_origins: Vec<String>,
 }
 
 /// The assembled FE model of one body.
@@ -91,8 +94,10 @@ pub struct FeModel {
 pub enum FeError {
     #[error("{0}")]
     Mesh(String),
-    #[error("element {element}: {message}")]
-    Element { element: usize, message: String },
+    /// `element` is the index in [`Mesh::elements`]; `name` how the user knows it (the
+    /// index for a generated mesh, the file's tag and line for a Gmsh one).
+    #[error("element {name}: {message}")]
+    Element { element: usize, name: String, message: String },
     #[error("cannot read mesh file {path}: {message}")]
     File { path: String, message: String },
 }
