@@ -15,6 +15,13 @@ pub fn kind_of_vtk(code: u8) -> Option<ElementKind> {
         .find(|k| vtk_cell(*k).0 == code)
 }
 
+/// The smallest axis-aligned box (min corner, max corner) that holds `points`.
+pub fn bounding_box<'a>(points: impl IntoIterator<Item = &'a [f64; 3]>) -> ([f64; 3], [f64; 3]) {
+    points.into_iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
+        (std::array::from_fn(|i| lo[i].min(p[i])), std::array::from_fn(|i| hi[i].max(p[i])))
+    })
+}
+
 /// How far outside its reference domain a natural coordinate may lie and still count as
 /// inside (points on a face shared by two elements are found in either).
 const INSIDE_TOL: f64 = 1e-8;
@@ -79,9 +86,7 @@ pub fn interpolation_weights(nodes: &[[f64; 3]], cells: &[(u8, Vec<usize>)], x: 
         }
         let xs: Vec<[f64; 3]> = native.iter().map(|&a| nodes[a]).collect();
         // Bounding box first (slightly enlarged): most cells are rejected here.
-        let (lo, hi) = xs.iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
-            (std::array::from_fn(|i| lo[i].min(p[i])), std::array::from_fn(|i| hi[i].max(p[i])))
-        });
+        let (lo, hi) = bounding_box(&xs);
         let pad: f64 = (0..3).map(|i| hi[i] - lo[i]).fold(0.0, f64::max) * 1e-6;
         if (0..3).any(|i| x[i] < lo[i] - pad || x[i] > hi[i] + pad) {
             continue;

@@ -258,6 +258,18 @@ impl Sampler {
         Sampler { previous: vec![None; n] }
     }
 
+    /// Angle `raw` of probe `k` on the branch nearest to its previous sample (samples are far
+    /// less than half a turn apart), so that the probe is continuous over turns.
+    fn unwrapped(&mut self, k: usize, raw: f64) -> f64 {
+        let tau = std::f64::consts::TAU;
+        let a = match self.previous[k] {
+            Some(prev) => raw + tau * ((prev - raw) / tau).round(),
+            None => raw,
+        };
+        self.previous[k] = Some(a);
+        a
+    }
+
     /// Evaluate every probe at the solver's current state, appending to `row`.
     pub(crate) fn sample(&mut self, probes: &[Probe], cx: &ProbeContext, s: &dyn ProbeState, row: &mut Vec<f64>) {
         let mech = s.mechanism();
@@ -281,14 +293,7 @@ impl Sampler {
                 ProbeKind::DirectionAngle { from, to, axis, reference } => {
                     let d = point(to).0 - point(from).0;
                     let raw = reference.cross(&d).dot(axis).atan2(reference.dot(&d));
-                    let a = match self.previous[k] {
-                        // The branch nearest to the previous sample (samples are far less than
-                        // half a turn apart).
-                        Some(prev) => raw + std::f64::consts::TAU * ((prev - raw) / std::f64::consts::TAU).round(),
-                        None => raw,
-                    };
-                    self.previous[k] = Some(a);
-                    row.push(a);
+                    row.push(self.unwrapped(k, raw));
                 }
                 ProbeKind::Distance { from, to } => row.push((point(to).0 - point(from).0).norm()),
                 ProbeKind::Orientation { body, marker } => {
@@ -302,12 +307,7 @@ impl Sampler {
                     let (ra, _, rb, _) = joint_frames(mech, *joint, s);
                     let rel = ra.transpose() * rb;
                     let raw = rel[(1, 0)].atan2(rel[(0, 0)]);
-                    let a = match self.previous[k] {
-                        Some(prev) => raw + std::f64::consts::TAU * ((prev - raw) / std::f64::consts::TAU).round(),
-                        None => raw,
-                    };
-                    self.previous[k] = Some(a);
-                    row.push(a);
+                    row.push(self.unwrapped(k, raw));
                 }
                 ProbeKind::JointTranslation { joint } => {
                     let (ra, pa, _, pb) = joint_frames(mech, *joint, s);

@@ -234,14 +234,7 @@ impl Observer for TemperatureContours {
 /// The coordinate plane to look at: the one normal to the global axis along which the
 /// body's nodes spread least over the panels.
 fn view_plane(shots: &[Snapshot]) -> Projection {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in shots.iter().flat_map(|s| &s.positions) {
-        for i in 0..3 {
-            lo[i] = lo[i].min(p[i]);
-            hi[i] = hi[i].max(p[i]);
-        }
-    }
+    let (lo, hi) = crate::fe::locate::bounding_box(shots.iter().flat_map(|s| &s.positions));
     let spread: Vec<f64> = (0..3).map(|i| hi[i] - lo[i]).collect();
     let least = (0..3).min_by(|a, b| spread[*a].total_cmp(&spread[*b])).unwrap_or(1);
     match least {

@@ -20,6 +20,8 @@ pub struct RunFiles {
     rows: Vec<Vec<f64>>,
     /// Per flexible body: the largest elastic displacement seen, relative to its size.
     deformation: Vec<f64>,
+    /// Per flexible body: its size (undeformed bounding-box diagonal), m.
+    sizes: Vec<f64>,
 }
 
 /// Elastic displacements above this fraction of a body's size are outside the range a linear
@@ -39,6 +41,7 @@ impl RunFiles {
             units: Vec::new(),
             rows: Vec::new(),
             deformation: Vec::new(),
+            sizes: Vec::new(),
         }
     }
 
@@ -95,6 +98,7 @@ impl Observer for RunFiles {
         self.columns = columns.to_vec();
         self.units = units.iter().map(|u| u.to_string()).collect();
         self.deformation = vec![0.0; model.flexible.len()];
+        self.sizes = model.flexible.iter().map(|(_, body)| body.size().max(f64::MIN_POSITIVE)).collect();
         Ok(())
     }
 
@@ -114,17 +118,13 @@ impl Observer for RunFiles {
             let c = solver.config(*b);
             let a = c.rot.to_rotation_matrix();
             let nodes = &body.field().nodes;
-            let (lo, hi) = nodes.iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
-                (std::array::from_fn(|i| lo[i].min(p[i])), std::array::from_fn(|i| hi[i].max(p[i])))
-            });
-            let size = (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
             let worst = body
                 .nodal_positions(&c)
                 .iter()
                 .zip(nodes)
                 .map(|(p, x)| (nalgebra::Vector3::from(*p) - (c.r + a * nalgebra::Vector3::from(*x))).norm())
                 .fold(0.0, f64::max);
-            self.deformation[k] = self.deformation[k].max(worst / size);
+            self.deformation[k] = self.deformation[k].max(worst / self.sizes[k]);
         }
         Ok(Flow::Continue)
     }

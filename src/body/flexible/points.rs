@@ -5,7 +5,7 @@
 
 use super::{BodyError, FlexibleBody};
 use crate::body::Config;
-use crate::fe::locate::interpolation_weights;
+use crate::fe::locate::{bounding_box, interpolation_weights};
 use nalgebra::Vector3;
 
 /// A point of a flexible body: its undeformed position (body axes) and the shape-function
@@ -22,9 +22,7 @@ impl FlexibleBody {
     /// The point at `x` (body axes, m), or an error when no element of the body contains it.
     pub fn point(&self, x: [f64; 3]) -> Result<BodyPoint, BodyError> {
         let weights = interpolation_weights(&self.field.nodes, &self.field.cells, x).ok_or_else(|| {
-            let (lo, hi) = self.field.nodes.iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
-                (std::array::from_fn(|i| lo[i].min(p[i])), std::array::from_fn(|i| hi[i].max(p[i])))
-            });
+            let (lo, hi) = bounding_box(&self.field.nodes);
             BodyError::Input {
                 what: format!("point {x:?} of body `{}`", self.name),
                 message: format!("no element of the body contains it (body axes, m; the mesh spans {lo:?} to {hi:?})"),
@@ -153,6 +151,12 @@ impl FlexibleBody {
     /// The nodal rows (mesh, cells, boundary faces) the body's pictures are drawn from.
     pub fn field(&self) -> &crate::reduction::FieldRows {
         &self.field
+    }
+
+    /// The length of the diagonal of the undeformed body's bounding box, m.
+    pub fn size(&self) -> f64 {
+        let (lo, hi) = bounding_box(&self.field.nodes);
+        (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt()
     }
 
     /// The reference temperature T_ref, K.
