@@ -21,6 +21,7 @@ fn main() {
                 axial_divisions: 30,
                 section_divisions: 1,
                 element: ElementKind::Hex20,
+                refine: None,
             },
             material: Material::steel(),
             interfaces: vec![interface("end0"), interface("end1")],

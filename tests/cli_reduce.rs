@@ -74,8 +74,11 @@ fn default_rod_report_and_body_file() {
 
     // The body file loads back and agrees with the report.
     let body = thermoflex::reduction::file::load(&out.join("body.tfbody")).expect("body loads");
-    assert_eq!(body.frequencies_hz, f);
-    assert_eq!(body.time_constants_s, tau);
+    // (JSON numbers read back to within an ulp or two: serde_json's parser is not exact.)
+    let close =
+        |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14 * x.abs());
+    assert!(close(&body.frequencies_hz, &f), "{:?} vs {f:?}", body.frequencies_hz);
+    assert!(close(&body.time_constants_s, &tau), "{:?} vs {tau:?}", body.time_constants_s);
     assert_eq!(report["coordinates"]["p_f"].as_u64(), Some(body.n_f as u64));
     assert_eq!(report["coordinates"]["p_T"].as_u64(), Some(body.n_t as u64));
     let mass = std::f64::consts::PI * r * r * l * rho;

@@ -64,7 +64,11 @@ fn default_scene_writes_history_vtk_plots_contours_and_summary() {
     let frames = thermoflex::output::vtk::read_pvd(&out.join("rod.pvd")).unwrap();
     assert!(frames.len() > 10);
     let grid = thermoflex::output::vtk::read_vtu(&out.join(&frames.last().unwrap().file)).unwrap();
-    assert_eq!(grid.points.len(), 1905);
+    // The default rod's mesh: 30 layers graded towards the band's edges, two section divisions.
+    let scene = thermoflex::scene::default_scene();
+    let mesh = thermoflex::fe::build_mesh(&scene.body.graded_mesh(), std::path::Path::new("scenes")).unwrap();
+    assert!(mesh.nodes.len() > 10_000, "{} nodes", mesh.nodes.len());
+    assert_eq!(grid.points.len(), mesh.nodes.len());
     assert!(grid.field("temperature").is_some() && grid.field("displacement").is_some());
     // One plot per probe, and the rod's temperature contours.
     for png in [

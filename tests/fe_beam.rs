@@ -103,7 +103,7 @@ fn modes(mesh: &Mesh, clamped: bool, count: usize) -> Modes {
 
 fn box_bar(kind: ElementKind, divisions: [usize; 3]) -> Mesh {
     build_mesh(
-        &MeshSource::BoxBar { length: L, width: H, height: H, divisions, element: kind },
+        &MeshSource::BoxBar { length: L, width: H, height: H, divisions, element: kind, refine: None },
         std::path::Path::new("."),
     )
     .expect("valid bar")
@@ -225,6 +225,7 @@ fn round_bar_bending_axial_torsion() {
             axial_divisions: 8,
             section_divisions: 1,
             element: ElementKind::Hex20,
+            refine: None,
         },
         std::path::Path::new("."),
     )

@@ -7,7 +7,7 @@ use thermoflex::scene::{BoxRegion, ElementKind, FaceSelection, Material, MeshSou
 
 fn cube(kind: ElementKind) -> Mesh {
     build_mesh(
-        &MeshSource::BoxBar { length: 1.0, width: 1.0, height: 1.0, divisions: [1, 1, 1], element: kind },
+        &MeshSource::BoxBar { length: 1.0, width: 1.0, height: 1.0, divisions: [1, 1, 1], element: kind, refine: None },
         std::path::Path::new("."),
     )
     .expect("valid cube")
@@ -119,12 +119,26 @@ fn face_selection_errors() {
 #[test]
 fn bad_generator_parameters() {
     let msg = mesh_message(build_mesh(
-        &MeshSource::BoxBar { length: -1.0, width: 1.0, height: 1.0, divisions: [1, 1, 1], element: ElementKind::Hex8 },
+        &MeshSource::BoxBar {
+            length: -1.0,
+            width: 1.0,
+            height: 1.0,
+            divisions: [1, 1, 1],
+            element: ElementKind::Hex8,
+            refine: None,
+        },
         std::path::Path::new("."),
     ));
     assert!(msg.contains("box bar length = -1"), "{msg}");
     let msg = mesh_message(build_mesh(
-        &MeshSource::BoxBar { length: 1.0, width: 1.0, height: 1.0, divisions: [1, 0, 1], element: ElementKind::Hex8 },
+        &MeshSource::BoxBar {
+            length: 1.0,
+            width: 1.0,
+            height: 1.0,
+            divisions: [1, 0, 1],
+            element: ElementKind::Hex8,
+            refine: None,
+        },
         std::path::Path::new("."),
     ));
     assert!(msg.contains("divisions along y"), "{msg}");
@@ -135,6 +149,7 @@ fn bad_generator_parameters() {
             axial_divisions: 3,
             section_divisions: 1,
             element: ElementKind::Hex8,
+            refine: None,
         },
         std::path::Path::new("."),
     ));

@@ -10,7 +10,7 @@ use thermoflex::scene::{ElementKind, FaceSelection, MeshSource};
 
 fn bar(kind: ElementKind, length: f64, divisions: [usize; 3]) -> Mesh {
     build_mesh(
-        &MeshSource::BoxBar { length, width: 0.01, height: 0.01, divisions, element: kind },
+        &MeshSource::BoxBar { length, width: 0.01, height: 0.01, divisions, element: kind, refine: None },
         std::path::Path::new("."),
     )
     .expect("valid bar")
@@ -146,6 +146,7 @@ fn free_uniform_heating_expands_without_stress() {
         axial_divisions: 4,
         section_divisions: 1,
         element: ElementKind::Hex20,
+        refine: None,
     };
     let mut meshes: Vec<(String, Mesh, [[f64; 3]; 3])> =
         [ElementKind::Hex8, ElementKind::Hex20, ElementKind::Tet4, ElementKind::Tet10]

@@ -12,7 +12,14 @@ const KINDS: [ElementKind; 4] = [ElementKind::Hex8, ElementKind::Hex20, ElementK
 
 fn round(kind: ElementKind, n: usize) -> Mesh {
     build_mesh(
-        &MeshSource::RoundBar { length: 0.2, radius: 0.01, axial_divisions: 5, section_divisions: n, element: kind },
+        &MeshSource::RoundBar {
+            length: 0.2,
+            radius: 0.01,
+            axial_divisions: 5,
+            section_divisions: n,
+            element: kind,
+            refine: None,
+        },
         std::path::Path::new("."),
     )
     .expect("valid round bar")
@@ -34,6 +41,7 @@ fn round_bar_counts() {
             axial_divisions: 30,
             section_divisions: 1,
             element: ElementKind::Hex20,
+            refine: None,
         },
         std::path::Path::new("."),
     )
@@ -80,7 +88,14 @@ fn round_bar_lies_on_the_circle() {
 fn face_sets_are_outward_and_closed() {
     for kind in KINDS {
         let mesh = build_mesh(
-            &MeshSource::BoxBar { length: 2.0, width: 1.0, height: 1.0, divisions: [2, 2, 2], element: kind },
+            &MeshSource::BoxBar {
+                length: 2.0,
+                width: 1.0,
+                height: 1.0,
+                divisions: [2, 2, 2],
+                element: kind,
+                refine: None,
+            },
             std::path::Path::new("."),
         )
         .expect("valid");

@@ -17,7 +17,7 @@ const H: f64 = 0.1;
 
 fn box_mesh(kind: ElementKind, divisions: [usize; 3]) -> Mesh {
     build_mesh(
-        &MeshSource::BoxBar { length: L, width: W, height: H, divisions, element: kind },
+        &MeshSource::BoxBar { length: L, width: W, height: H, divisions, element: kind, refine: None },
         std::path::Path::new("."),
     )
     .expect("valid box bar")

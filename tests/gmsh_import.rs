@@ -25,7 +25,14 @@ fn frequencies(mesh: &Mesh, count: usize) -> Vec<f64> {
 
 fn generated(divisions: [usize; 3]) -> Mesh {
     build_mesh(
-        &MeshSource::BoxBar { length: 0.2, width: 0.02, height: 0.02, divisions, element: ElementKind::Hex20 },
+        &MeshSource::BoxBar {
+            length: 0.2,
+            width: 0.02,
+            height: 0.02,
+            divisions,
+            element: ElementKind::Hex20,
+            refine: None,
+        },
         std::path::Path::new("."),
     )
     .expect("valid bar")

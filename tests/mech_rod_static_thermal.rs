@@ -92,7 +92,7 @@ fn setup() -> &'static Setup {
     S.get_or_init(|| {
         let scene = scene::from_toml_str(SCENE, "rod_heated_at_rest").expect("scene parses");
         let rb = reduce(&scene);
-        let mesh = fe::build_mesh(&scene.body.mesh, &scenes_dir()).expect("mesh");
+        let mesh = fe::build_mesh(&scene.body.graded_mesh(), &scenes_dir()).expect("mesh");
         let fem = fe::assemble(&mesh, &scene.body.material).expect("FE model");
         Setup { scene, rb, mesh, fem }
     })

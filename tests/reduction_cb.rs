@@ -16,7 +16,7 @@ fn scene(modes: usize, thermal_modes: usize, induced: bool) -> Scene {
         r#"
 name = "small_bar"
 [body]
-mesh = {{ kind = "box_bar", length = 0.08, width = 0.01, height = 0.012, divisions = [8, 2, 2], element = "hex8" }}
+mesh = {{ kind = "box_bar", length = 0.08, width = 0.01, height = 0.012, divisions = [8, 2, 2], element = "hex8", refine = {{ at = [] }} }}
 material = {{ youngs_modulus = 200e9, poisson_ratio = 0.3, density = 7870.0, conductivity = 45.0, specific_heat = 460.0, expansion = 1.2e-5, reference_temperature = 293.15 }}
 [[body.interfaces]]
 name = "end0"
@@ -66,7 +66,7 @@ struct Full {
 }
 
 fn full_model(s: &Scene) -> Full {
-    let mesh = fe::build_mesh(&s.body.mesh, Path::new(".")).unwrap();
+    let mesh = fe::build_mesh(&s.body.graded_mesh(), Path::new(".")).unwrap();
     let model = fe::assemble(&mesh, &s.body.material).unwrap();
     let n = mesh.nodes.len();
     let nu = 3 * n + 12;
@@ -191,7 +191,7 @@ fn static_thermal_deformation_is_exact_with_thermally_induced_modes_and_not_with
 
 #[test]
 fn with_all_modes_the_reduced_structure_has_the_full_eigenvalues() {
-    // 8×2×2 Hex8 bar: 81 nodes, minus 2 × 9 interface nodes → 63 internal nodes, 189 dofs.
+    // 8×2×2 Hex8 bar (uniform layers: `refine.at = []`): 81 nodes, minus 2 × 9 interface nodes → 63 internal nodes, 189 dofs.
     let s = scene(189, 2, true);
     let rb = reduce(&s);
     assert_eq!(rb.n_f_modes, 189);
@@ -232,7 +232,7 @@ fn steady_temperature_from_thermal_constraint_modes_is_exact() {
     let err = theta.iter().map(|t| (t - p_c).abs()).fold(0.0, f64::max);
     assert!(err < 1e-9 * p_c, "steady temperature error {err}");
     // And the thermal time constants match the full model's with the patch held at zero.
-    let mesh = fe::build_mesh(&s.body.mesh, Path::new(".")).unwrap();
+    let mesh = fe::build_mesh(&s.body.graded_mesh(), Path::new(".")).unwrap();
     let patch = fe::face_nodes(&fe::select_faces(&mesh, &s.body.patches[0].faces).unwrap());
     let free: Vec<usize> = (0..full.n).filter(|a| !patch.contains(a)).collect();
     let pick = |a: &DMatrix<f64>| DMatrix::from_fn(free.len(), free.len(), |i, j| a[(free[i], free[j])]);

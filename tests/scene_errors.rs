@@ -80,7 +80,7 @@ fn syntax_error_has_position() {
 fn lengths_divisions_and_material() {
     check(&error_of("radius = 0.003", "radius = -0.003"), "body.mesh.radius", &["positive", "-0.003"]);
     check(&error_of("length = 0.30", "length = 0.0"), "body.mesh.length", &["positive"]);
-    check(&error_of("section_divisions = 1", "section_divisions = 0"), "body.mesh.section_divisions", &["at least 1"]);
+    check(&error_of("section_divisions = 2", "section_divisions = 0"), "body.mesh.section_divisions", &["at least 1"]);
     check(&error_of("youngs_modulus = 200e9", "youngs_modulus = 0.0"), "body.material.youngs_modulus", &["positive"]);
     check(
         &error_of("poisson_ratio = 0.3", "poisson_ratio = 0.5"),
@@ -166,7 +166,7 @@ fn solver_and_reduction_settings() {
         &[">= 0"],
     );
     check(
-        &error_of("thermal_time_scales = [0.01, 0.03, 0.1, 0.3]", "thermal_time_scales = [0.01, -0.03]"),
+        &error_of("thermal_time_scales = [0.002, 0.005,", "thermal_time_scales = [0.01, -0.03,"),
         "reduction.thermal_time_scales[1]",
         &["positive", "time scale", "-0.03"],
     );
@@ -258,7 +258,17 @@ fn meshes_too_large_to_build_are_refused_before_building() {
     let t0 = std::time::Instant::now();
     let e = error_of("axial_divisions = 30", "axial_divisions = 1000000");
     check(&e, "body.mesh.axial_divisions", &["more than 2e6", "fewer divisions"]);
-    let e = error_of("section_divisions = 1", "section_divisions = 300");
+    // A refinement too fine for the bar is refused at its key, before anything is built.
+    let e = error_of("element = \"hex20\" }", "element = \"hex20\", refine = { at = [0.12], size = 1e-9 } }");
+    check(&e, "body.mesh.refine", &["below 1e-6 of the bar's length"]);
+    let e = error_of("element = \"hex20\" }", "element = \"hex20\", refine = { at = [0.5] } }");
+    check(&e, "body.mesh.refine", &["station x = 0.5 m is not inside the bar"]);
+    let e = error_of(
+        "element = \"hex20\" }",
+        "element = \"hex20\", refine = { at = [0.12], size = 1e-6, growth = 1.001 } }",
+    );
+    assert!(e.contains("more than 2e6"), "{e}");
+    let e = error_of("section_divisions = 2", "section_divisions = 300");
     assert!(e.contains("more than 2e6"), "{e}");
     assert!(t0.elapsed().as_secs_f64() < 1.0, "refused at once");
 }

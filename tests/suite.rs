@@ -55,3 +55,4 @@ mod scene_errors;
 mod scene_files;
 mod solver_sdirk;
 mod study_sweep;
+mod thermal_bounds;

@@ -215,6 +215,7 @@ pub fn assemble(mesh: &Mesh, material: &Material) -> Result<FeModel, FeError> {
     let mut l_val = vec![0.0; nnz];
     let mut k_val = vec![0.0; 9 * nnz];
     let mut p_val = vec![0.0; 3 * nnz];
+    let mut lumped = vec![0.0; mesh.nodes.len()];
 
     let mut kernels: [Option<Kernel>; 4] = Default::default();
     let mut x = Vec::with_capacity(20);
@@ -226,6 +227,12 @@ pub fn assemble(mesh: &Mesh, material: &Material) -> Result<FeModel, FeError> {
         let kern = kernel(&mut kernels, el.kind);
         kern.integrate(&x);
         let nn = kern.nn;
+        // Row-sum lumping gives quadratic elements negative corner capacities; HRZ scales
+        // the diagonal to the element's volume instead, so every entry stays positive.
+        let diag: f64 = (0..nn).map(|a| kern.m(a, a)).sum();
+        for (a, &node) in el.nodes.iter().enumerate() {
+            lumped[node] += kern.m(a, a) * kern.volume / diag;
+        }
         offsets.clear();
         for &b in &el.nodes {
             for &a in &el.nodes {
@@ -260,6 +267,7 @@ pub fn assemble(mesh: &Mesh, material: &Material) -> Result<FeModel, FeError> {
     let k_t = material.conductivity;
     Ok(FeModel {
         capacity: Sparse::new(scalar.clone(), m_val.iter().map(|v| c * v).collect()),
+        lumped_capacity: lumped.into_iter().map(|v| c * v).collect(),
         conductivity: Sparse::new(scalar.clone(), l_val.into_iter().map(|v| k_t * v).collect()),
         mass: Sparse::new(scalar, m_val.into_iter().map(|v| rho * v).collect()),
         stiffness: Sparse::new(pattern.blocked(3), k_val),

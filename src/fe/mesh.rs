@@ -18,7 +18,7 @@ use std::path::Path;
 /// Builds the mesh a scene asks for (generators, or a Gmsh file relative to `base_dir`).
 pub fn build_mesh(source: &MeshSource, base_dir: &Path) -> Result<Mesh, FeError> {
     match source {
-        MeshSource::BoxBar { length, width, height, divisions, element } => {
+        MeshSource::BoxBar { length, width, height, divisions, element, refine } => {
             for (name, v) in [("length", length), ("width", width), ("height", height)] {
                 positive(&format!("box bar {name}"), *v)?;
             }
@@ -28,9 +28,10 @@ pub fn build_mesh(source: &MeshSource, base_dir: &Path) -> Result<Mesh, FeError>
                 }
             }
             let section = box_section(*width, *height, divisions[1], divisions[2]);
-            Ok(extrude(&section, *length, divisions[0], *element, None))
+            let stations = super::axial_stations(*length, divisions[0], refine.as_ref())?;
+            Ok(extrude(&section, &stations, *element, None))
         }
-        MeshSource::RoundBar { length, radius, axial_divisions, section_divisions, element } => {
+        MeshSource::RoundBar { length, radius, axial_divisions, section_divisions, element, refine } => {
             positive("round bar length", *length)?;
             positive("round bar radius", *radius)?;
             if *axial_divisions == 0 || *section_divisions == 0 {
@@ -39,7 +40,8 @@ pub fn build_mesh(source: &MeshSource, base_dir: &Path) -> Result<Mesh, FeError>
                 )));
             }
             let section = round_section(*radius, *section_divisions);
-            Ok(extrude(&section, *length, *axial_divisions, *element, Some(*radius)))
+            let stations = super::axial_stations(*length, *axial_divisions, refine.as_ref())?;
+            Ok(extrude(&section, &stations, *element, Some(*radius)))
         }
         MeshSource::Gmsh { path } => {
             let p = Path::new(path);
@@ -131,13 +133,15 @@ fn round_section(radius: f64, n: usize) -> Section {
     Section { points, quads }
 }
 
-/// Extrudes `section` along x over `length` in `layers` layers into elements of `kind`;
-/// `radius` marks a round bar (mid-edge nodes on the lateral surface go onto the cylinder).
-fn extrude(section: &Section, length: f64, layers: usize, kind: ElementKind, radius: Option<f64>) -> Mesh {
+/// Extrudes `section` along x through the layer boundaries `stations` (from 0 to the
+/// bar's length) into elements of `kind`; `radius` marks a round bar (mid-edge nodes on the
+/// lateral surface go onto the cylinder).
+fn extrude(section: &Section, stations: &[f64], kind: ElementKind, radius: Option<f64>) -> Mesh {
     let np = section.points.len();
+    let layers = stations.len() - 1;
+    let length = stations[layers];
     let mut nodes = Vec::with_capacity(np * (layers + 1));
-    for k in 0..=layers {
-        let x = length * k as f64 / layers as f64;
+    for &x in stations {
         nodes.extend(section.points.iter().map(|p| [x, p[0], p[1]]));
     }
     let at = |k: usize, p: usize| k * np + p;

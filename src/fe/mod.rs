@@ -19,6 +19,7 @@
 mod assembly;
 mod element;
 mod gmsh;
+mod grading;
 pub mod locate;
 mod mesh;
 pub mod quadrature;
@@ -27,9 +28,10 @@ mod spec;
 mod surface;
 
 pub use assembly::{MassProperties, assemble, mass_properties, validate_material};
+pub use grading::{AxialRefinement, MAX_LAYERS, axial_stations};
 pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
 pub use shape::vtk_cell;
-pub use spec::{BoxRegion, ElementKind, FaceSelection, Material, MeshSource};
+pub use spec::{BoxRegion, ElementKind, FaceSelection, HeatCapacity, Material, MeshSource};
 pub use surface::{convection, face_area, surface_load};
 
 /// Sparse matrix type used throughout the FE and reduction stages.
@@ -83,10 +85,35 @@ pub struct FeModel {
     pub stiffness: Sparse,
     /// Thermal stress coupling K_uT (3N×N), N/K.
     pub thermal_stress: Sparse,
-    /// Heat capacity C (N×N), J/K.
+    /// Consistent heat capacity C = ρc ∫ N Nᵀ dV (N×N), J/K.
     pub capacity: Sparse,
+    /// The diagonal of the lumped heat capacity (N), J/K: per element, the diagonal of the
+    /// consistent matrix scaled to the element's capacity (HRZ lumping), summed over the
+    /// elements. Every entry is positive, for quadratic elements too.
+    pub lumped_capacity: Vec<f64>,
     /// Conductivity K_T (N×N), W/K.
     pub conductivity: Sparse,
+}
+
+impl FeModel {
+    /// The heat capacity matrix in the form asked for: the consistent one, or the lumped
+    /// diagonal on the same sparsity pattern (off-diagonal entries zero).
+    pub fn capacity_matrix(&self, form: HeatCapacity) -> Sparse {
+        match form {
+            HeatCapacity::Consistent => self.capacity.clone(),
+            HeatCapacity::Lumped => {
+                let mut c = self.capacity.clone();
+                let (cp, ri) = (c.symbolic().col_ptr().to_vec(), c.symbolic().row_idx().to_vec());
+                let val = c.val_mut();
+                for j in 0..cp.len() - 1 {
+                    for k in cp[j]..cp[j + 1] {
+                        val[k] = if ri[k] == j { self.lumped_capacity[j] } else { 0.0 };
+                    }
+                }
+                c
+            }
+        }
+    }
 }
 
 /// Why a mesh or an FE model could not be built.

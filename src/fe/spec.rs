@@ -2,6 +2,7 @@
 //! selections of boundary faces. Scenes use these types as they are (their TOML shape is
 //! these types' serde form).
 
+use super::AxialRefinement;
 use serde::{Deserialize, Serialize};
 
 /// Where the mesh comes from. Generated bars lie along the body x axis from x = 0 to
@@ -19,6 +20,9 @@ pub enum MeshSource {
         divisions: [usize; 3],
         #[serde(default)]
         element: ElementKind,
+        /// Layers along x graded towards stations (default: uniform).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        refine: Option<AxialRefinement>,
     },
     /// A round bar: structured O-grid of hexahedra in the cross-section, extruded along x.
     RoundBar {
@@ -31,6 +35,9 @@ pub enum MeshSource {
         section_divisions: usize,
         #[serde(default)]
         element: ElementKind,
+        /// Layers along x graded towards stations (default: uniform).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        refine: Option<AxialRefinement>,
     },
     /// A Gmsh 4.1 ASCII `.msh` file (binary ones are refused); physical groups name face
     /// and node sets.
@@ -65,6 +72,18 @@ pub enum ElementKind {
     Hex20,
     Tet4,
     Tet10,
+}
+
+/// How the heat capacity matrix is formed. The consistent matrix of quadratic elements
+/// has negative off-diagonal couplings that let a temperature front thinner than an element
+/// pull its neighbours below the surrounding temperature; the lumped (HRZ) one is a positive
+/// diagonal and keeps the transient within its bounds far better (docs/accuracy.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeatCapacity {
+    #[default]
+    Consistent,
+    Lumped,
 }
 
 /// Linear isotropic thermoelastic material.

@@ -22,6 +22,8 @@ pub struct RunFiles {
     deformation: Vec<f64>,
     /// Per flexible body: its size (undeformed bounding-box diagonal), m.
     sizes: Vec<f64>,
+    /// Per flexible body: the lowest and highest nodal temperature seen, K.
+    temperatures: Vec<(f64, f64)>,
 }
 
 /// Elastic displacements above this fraction of a body's size are outside the range a linear
@@ -42,6 +44,7 @@ impl RunFiles {
             rows: Vec::new(),
             deformation: Vec::new(),
             sizes: Vec::new(),
+            temperatures: Vec::new(),
         }
     }
 
@@ -99,6 +102,7 @@ impl Observer for RunFiles {
         self.units = units.iter().map(|u| u.to_string()).collect();
         self.deformation = vec![0.0; model.flexible.len()];
         self.sizes = model.flexible.iter().map(|(_, body)| body.size().max(f64::MIN_POSITIVE)).collect();
+        self.temperatures = vec![(f64::INFINITY, f64::NEG_INFINITY); model.flexible.len()];
         Ok(())
     }
 
@@ -109,7 +113,8 @@ impl Observer for RunFiles {
         step: usize,
     ) -> Result<Flow, String> {
         // At the sample steps: the largest nodal elastic displacement of each flexible body
-        // (its nodes' displacement from the undeformed body at the current pose).
+        // (its nodes' displacement from the undeformed body at the current pose) and the
+        // range of its nodal temperatures.
         let every = model.settings.every.max(1);
         if step % every != 0 {
             return Ok(Flow::Continue);
@@ -125,6 +130,11 @@ impl Observer for RunFiles {
                 .map(|(p, x)| (nalgebra::Vector3::from(*p) - (c.r + a * nalgebra::Vector3::from(*x))).norm())
                 .fold(0.0, f64::max);
             self.deformation[k] = self.deformation[k].max(worst / self.sizes[k]);
+            if body.n_t() > 0 {
+                let (lo, hi, _) = body.temperature_range(None, c.p_t);
+                let range = &mut self.temperatures[k];
+                *range = (range.0.min(lo), range.1.max(hi));
+            }
         }
         Ok(Flow::Continue)
     }
@@ -162,8 +172,13 @@ impl Observer for RunFiles {
             "bodies": model.bodies.iter().enumerate().map(|(i, b)| {
                 let body = model.mechanism.body(i);
                 let mut entry = json!({ "name": b.name, "kind": b.kind.as_str(), "mass_kg": body.mass() });
-                if let Some((_, f)) = model.flexible.iter().find(|(k, _)| *k == i) {
+                if let Some(k) = model.flexible.iter().position(|(k, _)| *k == i) {
+                    let f = &model.flexible[k].1;
                     entry["coordinates"] = json!({ "p_f": body.n_f(), "p_T": f.n_t() });
+                    // Over the run's sample steps, every node of the field.
+                    if let Some(&(lo, hi)) = self.temperatures.get(k).filter(|r| f.n_t() > 0 && r.0 <= r.1) {
+                        entry["temperature"] = json!({ "min_K": lo, "max_K": hi });
+                    }
                 }
                 entry
             }).collect::<Vec<_>>(),

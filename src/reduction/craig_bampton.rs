@@ -698,6 +698,7 @@ fn reduce_thermal(
     let n = mesh.nodes.len();
     let settings = &input.settings;
     let specs = &input.patches;
+    let capacity = model.capacity_matrix(settings.heat_capacity);
     // Conduction plus convection, and the per-patch loads (nodal, per unit patch value).
     let mut k_full = model.conductivity.clone();
     let mut nodal_loads: Vec<Option<Vec<f64>>> = vec![None; patches.len()];
@@ -792,7 +793,7 @@ fn reduce_thermal(
         (Sparse::try_new_from_triplets(n_i, n_i, &ii).expect("indices in range"), ic)
     };
     let (k_ii, k_ic) = split(&k_full);
-    let (c_ii, c_ic) = split(&model.capacity);
+    let (c_ii, c_ic) = split(&capacity);
     // Insulated body without thermal interfaces: K_ii is singular (uniform temperature is
     // free), so shift below zero.
     let shift = if n_c == 0 {
@@ -856,12 +857,12 @@ fn reduce_thermal(
             b_tt[(a, n_modes + c)] = 1.0;
         }
     }
-    let c_b = linalg::sparse_times(&model.capacity, &b_tt);
+    let c_b = linalg::sparse_times(&capacity, &b_tt);
     let k_b = linalg::sparse_times(&k_full, &b_tt);
     let c_tt = symmetrize(&(b_tt.transpose() * &c_b));
     let k_tt = symmetrize(&(b_tt.transpose() * &k_b));
     let ones = DMatrix::from_element(n, 1, 1.0_f64);
-    let c1 = linalg::sparse_times(&model.capacity, &ones);
+    let c1 = linalg::sparse_times(&capacity, &ones);
     let total_capacity: f64 = c1.sum();
     let mean = (b_tt.transpose() * &c1).column(0) / total_capacity;
     let mut rows = Vec::new();

@@ -22,7 +22,7 @@ use std::path::Path;
 pub const MAGIC: [u8; 8] = *b"TFLXBODY";
 /// The format version this build writes and reads. Bump it on any change to
 /// [`ReducedBody`] that older readers could misread.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 /// Header length: magic, version, payload length, CRC.
 pub const HEADER_LEN: usize = 8 + 4 + 8 + 4;
 

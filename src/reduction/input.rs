@@ -4,7 +4,7 @@
 //! build a [`BodyInput`] from their body section (`scene::Scene::body_input`).
 
 use super::{Effects, PatchKind};
-use crate::fe::{FaceSelection, Material, MeshSource};
+use crate::fe::{FaceSelection, HeatCapacity, Material, MeshSource};
 use serde::{Deserialize, Serialize};
 
 /// A structural interface: a face set rigidly (RBE2-like) coupled to a 6-dof master node.
@@ -59,6 +59,10 @@ pub struct ReductionSettings {
     /// Modal damping ratio ζ of every structural mode (structural damping effect).
     #[serde(default = "default_damping_ratio")]
     pub damping_ratio: f64,
+    /// The heat capacity matrix the thermal basis is built on: `lumped` (default) or
+    /// `consistent`.
+    #[serde(default)]
+    pub heat_capacity: HeatCapacity,
 }
 
 fn default_structural_modes() -> usize {
@@ -83,6 +87,7 @@ impl Default for ReductionSettings {
             thermally_induced_modes: true,
             thermal_time_scales: Vec::new(),
             damping_ratio: default_damping_ratio(),
+            heat_capacity: HeatCapacity::default(),
         }
     }
 }

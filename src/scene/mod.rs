@@ -36,7 +36,7 @@ impl Scene {
         let b = &self.body;
         crate::reduction::BodyInput {
             name: self.name.clone(),
-            mesh: b.mesh.clone(),
+            mesh: b.graded_mesh(),
             material: b.material,
             interfaces: b.interfaces.clone(),
             patches: b
@@ -56,6 +56,52 @@ impl Scene {
             settings: self.reduction.clone(),
             effects: Effects::resolve(self),
         }
+    }
+}
+
+impl BodySpec {
+    /// The body's mesh source with the refinement a generated bar is given when the scene
+    /// sets none: its layers graded towards the x where a heating patch (prescribed
+    /// temperature or heat flux) selected by a box begins or ends, thinnest (a sixth of the
+    /// cross-section's element size) there, growing by 1.25 per layer. A front that enters
+    /// from such an edge in a short run is far thinner than a uniform layer, and quadratic
+    /// elements that do not resolve it undershoot the ambient (docs/accuracy.md,
+    /// "Bounded temperatures"). `refine = { at = [] }` keeps the layers uniform; a `refine` without `size`
+    /// gets that size.
+    pub fn graded_mesh(&self) -> MeshSource {
+        let mut mesh = self.mesh.clone();
+        let (length, element_size, refine) = match &mut mesh {
+            MeshSource::RoundBar { length, radius, section_divisions, refine, .. } => {
+                (*length, *radius / (2 * (*section_divisions).max(1)) as f64, refine)
+            }
+            MeshSource::BoxBar { length, width, height, divisions, refine, .. } => {
+                (*length, (*width / divisions[1].max(1) as f64).min(*height / divisions[2].max(1) as f64), refine)
+            }
+            MeshSource::Gmsh { .. } => return mesh,
+        };
+        let size = Some(element_size / 6.0).filter(|s| s.is_finite() && *s > 0.0);
+        if let Some(r) = refine {
+            r.size = r.size.or(size);
+            return mesh;
+        }
+        let tol = 1e-9 * length;
+        let mut at: Vec<f64> = Vec::new();
+        for p in &self.patches {
+            if matches!(p.load, PatchLoad::Convection { .. }) {
+                continue;
+            }
+            let Some(region) = &p.faces.within else { continue };
+            for x in [region.min[0], region.max[0]] {
+                if x.is_finite() && x > tol && x < length - tol && at.iter().all(|a| (a - x).abs() > tol) {
+                    at.push(x);
+                }
+            }
+        }
+        if !at.is_empty() && size.is_some() {
+            at.sort_by(f64::total_cmp);
+            *refine = Some(crate::fe::AxialRefinement { at, size, growth: 1.25 });
+        }
+        mesh
     }
 }
 

@@ -125,7 +125,7 @@ impl Checker {
 
     fn scene(&mut self, s: &Scene) {
         self.scene_name(&s.name);
-        self.mesh(&s.body.mesh);
+        self.mesh(&s.body.graded_mesh());
         self.material(s);
         self.interfaces(s);
         self.patches(s);
@@ -152,16 +152,30 @@ impl Checker {
         // built: a count of a million divisions would otherwise fail only after a minute, as
         // a failed allocation.
         let estimate = |cells: f64, per_cell: f64| cells * per_cell;
-        let (nodes, key) = match m {
-            MeshSource::BoxBar { divisions: [x, y, z], .. } => {
-                (estimate((*x as f64 + 1.0) * (*y as f64 + 1.0) * (*z as f64 + 1.0), 4.0), "body.mesh.divisions")
+        // A graded bar's layer count (the refinement's own errors at its key).
+        let mut graded = |length: f64, layers: usize, refine: &Option<crate::fe::AxialRefinement>| -> usize {
+            match refine {
+                Some(r) if length.is_finite() && length > 0.0 && layers > 0 => {
+                    match crate::fe::axial_stations(length, layers, Some(r)) {
+                        Ok(st) => st.len() - 1,
+                        Err(e) => {
+                            self.fail("body.mesh.refine", e.to_string());
+                            layers
+                        }
+                    }
+                }
+                _ => layers,
             }
-            MeshSource::RoundBar { axial_divisions, section_divisions, .. } => {
+        };
+        let (nodes, key) = match m {
+            MeshSource::BoxBar { length, divisions: [x, y, z], refine, .. } => {
+                let x = graded(*length, *x, refine);
+                (estimate((x as f64 + 1.0) * (*y as f64 + 1.0) * (*z as f64 + 1.0), 4.0), "body.mesh.divisions")
+            }
+            MeshSource::RoundBar { length, axial_divisions, section_divisions, refine, .. } => {
                 let n = *section_divisions as f64;
-                (
-                    estimate((12.0 * n * n + 8.0 * n + 1.0) * (*axial_divisions as f64 + 1.0), 4.0),
-                    "body.mesh.axial_divisions",
-                )
+                let layers = graded(*length, *axial_divisions, refine);
+                (estimate((12.0 * n * n + 8.0 * n + 1.0) * (layers as f64 + 1.0), 4.0), "body.mesh.axial_divisions")
             }
             MeshSource::Gmsh { .. } => (0.0, ""),
         };

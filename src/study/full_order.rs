@@ -41,7 +41,7 @@ impl FullOrder {
         substeps: usize,
     ) -> Result<FullOrder, StudyError> {
         let fe_err = |e: String| StudyError::FullOrder(e);
-        let mut mesh = fe::build_mesh(&scene.body.mesh, base_dir).map_err(|e| fe_err(e.to_string()))?;
+        let mut mesh = fe::build_mesh(&scene.body.graded_mesh(), base_dir).map_err(|e| fe_err(e.to_string()))?;
         let mut patches = Vec::new();
         for spec in &scene.body.patches {
             let faces =
@@ -64,6 +64,7 @@ impl FullOrder {
         mesh.nodes = rb.field.nodes.clone();
         let model = fe::assemble(&mesh, &scene.body.material).map_err(|e| fe_err(e.to_string()))?;
         let n = mesh.nodes.len();
+        let capacity = model.capacity_matrix(scene.reduction.heat_capacity);
         let t_ref = scene.body.material.reference_temperature;
 
         // Conduction + convection, and the nodal load of each patch per unit signal.
@@ -111,8 +112,8 @@ impl FullOrder {
         let h = interval / substeps as f64;
         // Crank–Nicolson: (C/h + K/2) ϑⁿ⁺¹ = (C/h − K/2) ϑⁿ + (qⁿ + qⁿ⁺¹)/2 on the free rows,
         // the prescribed values entering through the full-row products.
-        let lhs_full = linalg::sparse_add(&scaled(&model.capacity, 1.0 / h), 0.5, &k);
-        let rhs_full = linalg::sparse_add(&scaled(&model.capacity, 1.0 / h), -0.5, &k);
+        let lhs_full = linalg::sparse_add(&scaled(&capacity, 1.0 / h), 0.5, &k);
+        let rhs_full = linalg::sparse_add(&scaled(&capacity, 1.0 / h), -0.5, &k);
         let lhs_ff = linalg::submatrix(&lhs_full, &free, &free);
         let factor = Cholesky::new(&lhs_ff).map_err(|e| fe_err(format!("C/h + K/2 cannot be factored: {e}")))?;
         let mut theta = theta_p(0.0);
@@ -139,7 +140,7 @@ impl FullOrder {
         let _ = fixed;
         // Heat-capacity weights: the row sums of C (1ᵀ C ϑ / 1ᵀ C 1 is the weighted mean).
         let ones = DMatrix::from_element(n, 1, 1.0);
-        let weights = linalg::sparse_times(&model.capacity, &ones);
+        let weights = linalg::sparse_times(&capacity, &ones);
         let total: f64 = weights.iter().sum();
         let summaries = temperatures
             .iter()
