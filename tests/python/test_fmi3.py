@@ -17,7 +17,7 @@ from fmpy.validation import validate_fmu
 from conftest import T_REF
 from test_fmu_simulate import DT, OUT, RAMP, check_heated, heated
 
-N_F, N_Z = 14, 10  # the default rod's structural coordinates and thermal states (6 modes, 4 shifted constraint modes)
+N_F, N_Z = 14, 14  # the default rod's structural coordinates and thermal states (6 modes, 8 shifted constraint modes)
 
 
 @pytest.fixture(scope="session")

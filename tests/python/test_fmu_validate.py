@@ -12,12 +12,12 @@ def test_model_description_interfaces_and_states(md):
     assert md.modelExchange.modelIdentifier == "thermoflex"
     assert md.coSimulation.modelIdentifier == "thermoflex"
     assert md.modelExchange.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
-    # Default rod: R (3) + theta (4) + p_f (14) + Rdot (3) + omega (3) + p_f_dot (14) + z (10:
-    # 6 thermal modes and 4 shifted thermal constraint modes).
-    assert len(md.derivatives) == 51
+    # Default rod: R (3) + theta (4) + p_f (14) + Rdot (3) + omega (3) + p_f_dot (14) + z (14:
+    # 6 thermal modes and 8 shifted thermal constraint modes).
+    assert len(md.derivatives) == 55
     states = [d.variable.derivative.name for d in md.derivatives]
     assert states[:7] == ["R[1]", "R[2]", "R[3]", "theta[1]", "theta[2]", "theta[3]", "theta[4]"]
-    assert states[-10:] == [f"z[{i}]" for i in range(1, 11)]
+    assert states[-14:] == [f"z[{i}]" for i in range(1, 15)]
     # Every state has a positive nominal.
     for d in md.derivatives:
         assert float(d.variable.derivative.nominal) > 0
