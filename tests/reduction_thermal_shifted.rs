@@ -21,7 +21,7 @@ const SAMPLES: usize = 20;
 
 fn scene_with(file: &str, time_scales: &[f64]) -> Scene {
     let mut s = scene::load(Path::new(file)).expect("scene loads");
-    s.reduction.thermal_time_scales = time_scales.to_vec();
+    s.reduction.thermal_time_scales = Some(time_scales.to_vec());
     s
 }
 
@@ -154,4 +154,32 @@ fn heat_flux_peak_follows_the_fe_transient_with_shifted_load_responses() {
     );
     // Measured 0.002 K and 3.0 K of the 267 K peak rise.
     assert!(e.0 < 0.05 && e.1 < 10.0, "{e:?}");
+}
+
+#[test]
+fn inferred_time_scales_make_the_fmu_scene_follow_the_fe_transient() {
+    // scenes/free_rod.toml (the FMU scene) lists no time scales: the scene infers them from
+    // the band's 0.1 s ramp and its 0.2 s run (8 of them, 0.002 … 0.5 s).
+    let file = "scenes/free_rod.toml";
+    let s = scene::load(Path::new(file)).expect("scene loads");
+    assert!(s.reduction.thermal_time_scales.is_none(), "the scene leaves them to inference");
+    let (scales, why) = s.thermal_time_scales();
+    println!("{why}: {scales:?}");
+    assert_eq!(scales.len(), 8);
+    assert!((scales[0] - 0.002).abs() < 1e-12 && (scales[7] - 0.5).abs() < 1e-12, "{scales:?}");
+    let rb = reduced(&s);
+    let plain = scene_with(file, &[]);
+    let rb0 = reduced(&plain);
+    let full =
+        FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
+    let e0 = errors(&plain, &rb0, &full);
+    let e = errors(&s, &rb, &full);
+    println!(
+        "static constraint modes: T_mean error {:.3} K; inferred time scales: {:.4} K, field error {:.2} K (p_T {})",
+        e0.0, e.0, e.1, rb.n_t
+    );
+    // The quasi-static over-prediction (tens of kelvin) is gone: T_mean within 0.5 % of the
+    // 400 K rise.
+    assert!(e0.0 > 20.0, "{e0:?}");
+    assert!(e.0 < 2.0, "{e:?}");
 }

@@ -28,7 +28,7 @@ mod spec;
 mod surface;
 
 pub use assembly::{MassProperties, assemble, mass_properties, validate_material};
-pub use grading::{AxialRefinement, MAX_LAYERS, axial_stations};
+pub use grading::{AxialRefinement, MAX_LAYERS, axial_layer_count, axial_stations};
 pub use mesh::{boundary_faces, build_mesh, element_components, face_centroid, face_nodes, select_faces};
 pub use shape::vtk_cell;
 pub use spec::{BoxRegion, ElementKind, FaceSelection, HeatCapacity, Material, MeshSource};

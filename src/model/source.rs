@@ -35,6 +35,11 @@ pub fn offline_view(scene: &Scene) -> Value {
         for k in ["name", "mechanism", "solver", "output"] {
             m.remove(k);
         }
+        // The time scales the basis is built for, inferred ones too (they depend on the
+        // signals' timing and the run's end, which the view leaves out).
+        if let Some(Value::Object(r)) = m.get_mut("reduction") {
+            r.insert("thermal_time_scales".into(), serde_json::json!(scene.thermal_time_scales().0));
+        }
         let gravity = scene.loads.gravity.is_some_and(|g| g.iter().any(|x| *x != 0.0));
         m.insert("loads".into(), serde_json::json!({ "gravity": gravity }));
         if let Some(Value::Array(patches)) = m.get_mut("body").and_then(|b| b.get_mut("patches")) {

@@ -835,7 +835,7 @@ fn reduce_thermal(
         &psi,
         &flux_interior,
         &pairs.vectors,
-        &settings.thermal_time_scales,
+        settings.thermal_time_scales.as_deref().unwrap_or(&[]),
     )?;
     // The interior fields: eigenmodes, then the shifted constraint modes.
     let interior = DMatrix::from_fn(n_i, n_eigen + shifted_modes.ncols(), |i, k| {

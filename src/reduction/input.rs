@@ -53,9 +53,11 @@ pub struct ReductionSettings {
     /// body's interior to its thermal interface coordinates (and free heat-flux loads) varying
     /// as e^{t/τ} are added to the thermal basis (shifted thermal constraint modes; docs/theory.md
     /// "Shifted thermal constraint modes"). Empty (the default): the static constraint modes
-    /// only, which follow inputs slower than the slowest kept thermal mode.
-    #[serde(default)]
-    pub thermal_time_scales: Vec<f64>,
+    /// only, which follow inputs slower than the slowest kept thermal mode. Unset (`None`):
+    /// the reduction takes none; a scene infers them from its inputs and run
+    /// (`scene::Scene::thermal_time_scales`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_time_scales: Option<Vec<f64>>,
     /// Modal damping ratio ζ of every structural mode (structural damping effect).
     #[serde(default = "default_damping_ratio")]
     pub damping_ratio: f64,
@@ -85,7 +87,7 @@ impl Default for ReductionSettings {
             thermal_modes: default_thermal_modes(),
             thermal_constraint_modes: true,
             thermally_induced_modes: true,
-            thermal_time_scales: Vec::new(),
+            thermal_time_scales: None,
             damping_ratio: default_damping_ratio(),
             heat_capacity: HeatCapacity::default(),
         }

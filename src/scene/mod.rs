@@ -53,9 +53,61 @@ impl Scene {
                 .collect(),
             frame: b.frame,
             rigid: b.rigid,
-            settings: self.reduction.clone(),
+            settings: ReductionSettings {
+                thermal_time_scales: Some(self.thermal_time_scales().0),
+                ..self.reduction.clone()
+            },
             effects: Effects::resolve(self),
         }
+    }
+}
+
+impl Scene {
+    /// The thermal time scales the body's basis is built for, and why: the scene's
+    /// `reduction.thermal_time_scales` when given; otherwise inferred from its inputs and its
+    /// run. The shortest input time scale τ_in is the shortest interval over which a patch
+    /// signal (temperature, flux or ambient table) changes, or the run's end time t_end if
+    /// shorter or if no signal changes (then the start itself is the step the field
+    /// follows). The scales are log-spaced from τ_in / 50 to 2.5 t_end, three per decade
+    /// (2 to 12 of them): the fast end carries the thin front a ramp drives into the body, the
+    /// slow end the field's spread over the run (docs/accuracy.md, "Bounded temperatures").
+    /// A body without thermal patches gets none.
+    pub fn thermal_time_scales(&self) -> (Vec<f64>, String) {
+        if let Some(given) = &self.reduction.thermal_time_scales {
+            return (given.clone(), "given by reduction.thermal_time_scales".into());
+        }
+        if self.body.patches.is_empty() {
+            return (Vec::new(), "none: the body has no thermal patches".into());
+        }
+        let t_end = self.solver.end_time;
+        let mut tau_in = t_end;
+        let mut source = "the run's end time".to_string();
+        for p in &self.body.patches {
+            let signal = match &p.load {
+                PatchLoad::Temperature { temperature } => temperature,
+                PatchLoad::HeatFlux { flux } => flux,
+                PatchLoad::Convection { ambient, .. } => ambient,
+            };
+            if let Signal::Table { time, value } = signal {
+                for k in 1..time.len().min(value.len()) {
+                    let dt = time[k] - time[k - 1];
+                    if dt > 0.0 && value[k] != value[k - 1] && dt < tau_in {
+                        tau_in = dt;
+                        source = format!("patch `{}`'s signal, changing over {dt} s", p.name);
+                    }
+                }
+            }
+        }
+        if !(tau_in.is_finite() && tau_in > 0.0) {
+            return (Vec::new(), "none: the run's end time is not positive".into());
+        }
+        let (lo, hi) = (tau_in / 50.0, 2.5 * t_end);
+        let n = ((3.0 * (hi / lo).log10()).round() as usize + 1).clamp(2, 12);
+        let scales = (0..n).map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64)).collect();
+        let why = format!(
+            "inferred: {n} scales from τ_in / 50 to 2.5 t_end, with τ_in = {tau_in} s ({source}) and t_end = {t_end} s"
+        );
+        (scales, why)
     }
 }
 

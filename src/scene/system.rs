@@ -460,7 +460,8 @@ impl SystemScene {
 
 impl SystemScene {
     /// The format-1 scene of flexible body `i`'s section — what its reduction reads (mesh,
-    /// material, interfaces, patches, frame, reduction, effects and gravity; no mechanism);
+    /// material, interfaces, patches, frame, reduction, effects, gravity and the solver
+    /// settings, whose end time inferred thermal time scales depend on; no mechanism);
     /// `None` for a rigid body or one given only as a body file.
     pub fn body_scene(&self, i: usize) -> Option<Scene> {
         let b = self.bodies.get(i)?;
@@ -481,7 +482,8 @@ impl SystemScene {
             loads: self.loads.clone(),
             effects: b.effects.unwrap_or_default(),
             reduction: b.reduction.clone().unwrap_or_default(),
-            solver: SolverSettings::default(),
+            // The run's end time: inferred thermal time scales depend on it.
+            solver: self.solver.clone(),
             output: OutputSettings::default(),
         })
     }

@@ -156,8 +156,8 @@ impl Checker {
         let mut graded = |length: f64, layers: usize, refine: &Option<crate::fe::AxialRefinement>| -> usize {
             match refine {
                 Some(r) if length.is_finite() && length > 0.0 && layers > 0 => {
-                    match crate::fe::axial_stations(length, layers, Some(r)) {
-                        Ok(st) => st.len() - 1,
+                    match crate::fe::axial_layer_count(length, layers, Some(r)) {
+                        Ok(n) => n,
                         Err(e) => {
                             self.fail("body.mesh.refine", e.to_string());
                             layers
@@ -441,7 +441,7 @@ impl Checker {
             }
         }
         self.non_negative("reduction.damping_ratio", s.reduction.damping_ratio, "modal damping ratio ζ");
-        for (k, &tau) in s.reduction.thermal_time_scales.iter().enumerate() {
+        for (k, &tau) in s.reduction.thermal_time_scales.iter().flatten().enumerate() {
             self.positive(&format!("reduction.thermal_time_scales[{k}]"), tau, "thermal time scale τ, s");
         }
         // Contradictory forced switches: forced on while a prerequisite is off.

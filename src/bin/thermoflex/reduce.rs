@@ -48,6 +48,7 @@ pub fn run(args: Args) -> Result<(), String> {
         .collect();
     let n_free_patch = body.n_t - body.n_t_modes - body.n_t_inputs;
     let n_t_shifted = body.n_t_modes - body.time_constants_s.len();
+    let time_scales = scene.thermal_time_scales();
     let json = json!({
         "scene": scene.name,
         "fe": {
@@ -68,7 +69,11 @@ pub fn run(args: Args) -> Result<(), String> {
             "p_T_prescribed_inputs": body.n_t_inputs,
         },
         "structural": { "frequencies_hz": body.frequencies_hz },
-        "thermal": { "time_constants_s": body.time_constants_s },
+        "thermal": {
+            "time_constants_s": body.time_constants_s,
+            "time_scales_s": time_scales.0,
+            "time_scales_why": time_scales.1,
+        },
         "mass_kg": body.invariants.mass,
         "timings_s": report.stage_seconds.iter().map(|(s, t)| (format!("{s:?}"), *t)).collect::<std::collections::BTreeMap<_, _>>(),
         "total_s": report.total_seconds,
