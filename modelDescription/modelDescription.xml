@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{cce8539b-a61a-32a7-b4b4-157baa3a33ff}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{cee476fe-fa65-8fb6-2c74-3822fffa9aac}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="thermoflex" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <CoSimulation modelIdentifier="thermoflex" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
@@ -217,31 +217,31 @@
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="z[8]" valueReference="48" description="thermal state z_8 = p_T,8 + (G p_c)_8 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="10.852167629524315"/>
+      <Real unit="1" nominal="10.640799987923046"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="z[9]" valueReference="49" description="thermal state z_9 = p_T,9 + (G p_c)_9 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="10.645451625909152"/>
+      <Real unit="1" nominal="10.445430428395762"/>
     </ScalarVariable>
     <!-- index 51 -->
     <ScalarVariable name="z[10]" valueReference="50" description="thermal state z_10 = p_T,10 + (G p_c)_10 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="13.12909822517279"/>
+      <Real unit="1" nominal="13.26495219688642"/>
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="z[11]" valueReference="51" description="thermal state z_11 = p_T,11 + (G p_c)_11 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="10.308043366089978"/>
+      <Real unit="1" nominal="10.56194641054997"/>
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="z[12]" valueReference="52" description="thermal state z_12 = p_T,12 + (G p_c)_12 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="7.007910629093372"/>
+      <Real unit="1" nominal="7.0981447392933825"/>
     </ScalarVariable>
     <!-- index 54 -->
     <ScalarVariable name="z[13]" valueReference="53" description="thermal state z_13 = p_T,13 + (G p_c)_13 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="8.74920042083994"/>
+      <Real unit="1" nominal="8.984518546028808"/>
     </ScalarVariable>
     <!-- index 55 -->
     <ScalarVariable name="z[14]" valueReference="54" description="thermal state z_14 = p_T,14 + (G p_c)_14 (temperature rise coordinate)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1" nominal="12.492056181047149"/>
+      <Real unit="1" nominal="12.659566926880965"/>
     </ScalarVariable>
     <!-- index 56 -->
     <ScalarVariable name="der(R[1])" valueReference="55" description="derivative of frame origin R, global axis 1" causality="local" variability="continuous" initial="calculated">

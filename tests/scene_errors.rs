@@ -166,7 +166,7 @@ fn solver_and_reduction_settings() {
         &[">= 0"],
     );
     check(
-        &error_of("thermal_time_scales = [0.002, 0.005,", "thermal_time_scales = [0.01, -0.03,"),
+        &error_of("thermal_modes = 6\n", "thermal_modes = 6\nthermal_time_scales = [0.01, -0.03]\n"),
         "reduction.thermal_time_scales[1]",
         &["positive", "time scale", "-0.03"],
     );

@@ -360,3 +360,20 @@ fn default_scene_stays_within_its_bounds_and_matches_a_converged_reference() {
 fn heat_flux_scene_stays_above_the_ambient_and_matches_a_converged_reference() {
     check_scene("scenes/slider_crank_heat_flux.toml", "flux", None, 3.0);
 }
+
+#[test]
+fn heated_four_bar_coupler_stays_within_its_bounds() {
+    // A general scene: the coupler's band ramped to 593.15 K over 0.5 s of a 1 s run, the
+    // rocker unheated. Bounds only (the reference above is for the rod scenes).
+    let out = temp("four-bar");
+    simulate("scenes/four_bar_heated.toml", &out);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (t, _, temps) in frames(&out, "coupler") {
+        for v in temps {
+            assert!((AMBIENT - 1.0..=594.15).contains(&v), "coupler at t = {t} s: a node at {v:.2} K");
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    println!("four-bar coupler: nodal temperatures {lo:.3} … {hi:.3} K");
+}

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="slider_crank_heated" instantiationToken="{cce8539b-a61a-32a7-b4b4-157baa3a33ff}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="slider_crank_heated" instantiationToken="{cee476fe-fa65-8fb6-2c74-3822fffa9aac}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="thermoflex" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="true"/>
   <CoSimulation modelIdentifier="thermoflex" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -42,7 +42,7 @@
     <Float64 name="p_f_dot" valueReference="27" description="structural velocity ṗ_f" causality="local" variability="continuous" initial="calculated" unit="1/s" nominal="0.048728469388570096">
       <Dimension start="14"/>
     </Float64>
-    <Float64 name="z" valueReference="41" description="thermal state z" causality="local" variability="continuous" initial="calculated" unit="1" nominal="7.007910629093372">
+    <Float64 name="z" valueReference="41" description="thermal state z" causality="local" variability="continuous" initial="calculated" unit="1" nominal="7.0981447392933825">
       <Dimension start="14"/>
     </Float64>
     <Float64 name="der(R)" valueReference="55" description="derivative of frame origin R, global axes" causality="local" variability="continuous" initial="calculated" unit="m/s" derivative="0">
