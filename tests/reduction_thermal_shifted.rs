@@ -130,7 +130,7 @@ fn prescribed_band_temperature_follows_the_fe_transient_with_shifted_modes() {
 fn heat_flux_peak_follows_the_fe_transient_with_shifted_load_responses() {
     let file = "scenes/slider_crank_heat_flux.toml";
     let mut plain = scene_with(file, &[]);
-    plain.reduction.thermal_constraint_modes = true;
+    plain.reduction.thermal_constraint_modes = Some(true);
     let rb0 = reduced(&plain);
     let full =
         FullOrder::new(&plain, Path::new("scenes"), &rb0, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
@@ -145,7 +145,7 @@ fn heat_flux_peak_follows_the_fe_transient_with_shifted_load_responses() {
     assert!(e0.1 > 80.0, "{e0:?}");
     // The flux as a load (no patch coordinate) with its shifted responses (K + C/τ)⁻¹ f.
     let mut sc = scene_with(file, &SCALES);
-    sc.reduction.thermal_constraint_modes = false;
+    sc.reduction.thermal_constraint_modes = Some(false);
     let rb = reduced(&sc);
     let e = errors(&sc, &rb, &full);
     println!(
@@ -182,4 +182,31 @@ fn inferred_time_scales_make_the_fmu_scene_follow_the_fe_transient() {
     // 400 K rise.
     assert!(e0.0 > 20.0, "{e0:?}");
     assert!(e.0 < 2.0, "{e:?}");
+}
+
+#[test]
+fn heat_flux_patch_keeps_its_peak_with_default_settings() {
+    // The heat-flux scene leaves both the patch form and the time scales to the defaults:
+    // the flux is a load, the time scales are inferred.
+    let file = "scenes/slider_crank_heat_flux.toml";
+    let s = scene::load(Path::new(file)).expect("scene loads");
+    assert!(s.reduction.thermal_constraint_modes.is_none() && s.reduction.thermal_time_scales.is_none());
+    let rb = reduced(&s);
+    assert_eq!(rb.n_t_inputs, 0, "no patch coordinate for the flux");
+    let full = FullOrder::new(&s, Path::new("scenes"), &rb, END / SAMPLES as f64, SAMPLES, 40).expect("full order");
+    let t_ref = s.body.material.reference_temperature;
+    let rise = full.summaries.iter().map(|x| x[0]).fold(0.0, f64::max) - t_ref;
+    let mut worst_peak = 0.0_f64;
+    for (k, p_t) in reduced_transient(&s, &rb, 20).iter().enumerate() {
+        let peak = (&rb.field.temperature * p_t).max() + t_ref;
+        worst_peak = worst_peak.max((peak - full.summaries[k][0]).abs());
+    }
+    let (e_mean, e_field) = errors(&s, &rb, &full);
+    println!(
+        "default settings: peak within {worst_peak:.2} K of the FE transient's ({:.2} % of its {rise:.0} K rise), \
+         T_mean {e_mean:.4} K, field {e_field:.2} K (p_T {})",
+        100.0 * worst_peak / rise,
+        rb.n_t
+    );
+    assert!(worst_peak < 0.02 * rise, "peak off by {worst_peak} K of {rise} K");
 }

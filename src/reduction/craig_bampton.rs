@@ -714,14 +714,14 @@ fn reduce_thermal(
             PatchKind::Temperature => {}
         }
     }
-    // Interface patches: prescribed temperature always; heat flux when constraint modes are on.
+    // Interface patches: prescribed temperature always; heat flux when constraint modes are asked for.
     let is_interface = |p: &Patch| match specs[p.index].kind {
         PatchKind::Temperature => true,
-        PatchKind::HeatFlux => settings.thermal_constraint_modes,
+        PatchKind::HeatFlux => settings.thermal_constraint_modes == Some(true),
         PatchKind::Convection => false,
     };
     for p in patches.iter() {
-        if specs[p.index].kind == PatchKind::Temperature && !settings.thermal_constraint_modes {
+        if specs[p.index].kind == PatchKind::Temperature && settings.thermal_constraint_modes == Some(false) {
             return Err(ReductionError::Setup {
                 key: format!("patches[{}]", p.index),
                 message: "a prescribed patch temperature is a thermal interface coordinate, so reduction.thermal_constraint_modes must be true".into(),

@@ -43,9 +43,14 @@ pub struct ReductionSettings {
     /// Number of thermal fixed-interface modes Φ_TT.
     #[serde(default = "default_thermal_modes")]
     pub thermal_modes: usize,
-    /// Keep the thermal constraint modes Ψ_TT (one per patch coordinate).
-    #[serde(default = "yes")]
-    pub thermal_constraint_modes: bool,
+    /// Thermal constraint modes Ψ_TT (one per patch coordinate). Unset (the default):
+    /// prescribed-temperature patches get them (their temperature is a coordinate, so they
+    /// need them) and heat-flux patches are loads, whose responses at the thermal time scales
+    /// keep the peak under a torch (a uniform patch coordinate would hold the patch
+    /// isothermal). `true`: heat-flux patches are coordinates too; `false`: none (no
+    /// prescribed-temperature patch is then possible).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_constraint_modes: Option<bool>,
     /// Keep the thermally induced deformation modes Φ_fT, Ψ_fT.
     #[serde(default = "yes")]
     pub thermally_induced_modes: bool,
@@ -85,7 +90,7 @@ impl Default for ReductionSettings {
         ReductionSettings {
             structural_modes: default_structural_modes(),
             thermal_modes: default_thermal_modes(),
-            thermal_constraint_modes: true,
+            thermal_constraint_modes: None,
             thermally_induced_modes: true,
             thermal_time_scales: None,
             damping_ratio: default_damping_ratio(),

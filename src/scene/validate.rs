@@ -372,7 +372,7 @@ impl Checker {
             match &p.load {
                 PatchLoad::Temperature { temperature } => {
                     self.signal(&format!("{key}.load.temperature"), temperature, SignalKind::AbsoluteTemperature);
-                    if !s.reduction.thermal_constraint_modes {
+                    if s.reduction.thermal_constraint_modes == Some(false) {
                         self.fail(
                             format!("{key}.load"),
                             "a prescribed temperature needs reduction.thermal_constraint_modes = true: the patch \
@@ -466,7 +466,7 @@ impl Checker {
             self.fail("effects.gravity", "forced on, but there is no loads.gravity vector (m/s²) to apply");
         }
         let fx = Effects::resolve(s);
-        if fx.heat_conduction && s.reduction.thermal_modes == 0 && !s.reduction.thermal_constraint_modes {
+        if fx.heat_conduction && s.reduction.thermal_modes == 0 && s.reduction.thermal_constraint_modes == Some(false) {
             self.fail(
                 "reduction.thermal_modes",
                 "heat conduction is on, but with thermal_modes = 0 and thermal_constraint_modes = false the \

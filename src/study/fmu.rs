@@ -123,10 +123,15 @@ pub fn configure(
 /// The scene's own basis (the one `thermoflex fmu SCENE` packages).
 pub fn scene_basis(scene: &Scene) -> Basis {
     let r = &scene.reduction;
+    // Unset: heat-flux patches are loads — "off" in a basis — unless a prescribed temperature
+    // needs the modes (a scene with both keeps its flux patches as loads, which a basis's one
+    // switch cannot say; it is then "on").
+    let patches = &scene.body.patches;
+    let prescribed = patches.iter().any(|p| matches!(p.load, crate::scene::PatchLoad::Temperature { .. }));
     Basis {
         structural_modes: r.structural_modes,
         thermal_modes: r.thermal_modes,
-        thermal_constraint_modes: r.thermal_constraint_modes,
+        thermal_constraint_modes: r.thermal_constraint_modes.unwrap_or(prescribed),
         thermally_induced_modes: r.thermally_induced_modes,
     }
 }

@@ -264,7 +264,7 @@ pub fn scene_with(scene: &Scene, basis: &Basis) -> Scene {
     let mut s = scene.clone();
     s.reduction.structural_modes = basis.structural_modes;
     s.reduction.thermal_modes = basis.thermal_modes;
-    s.reduction.thermal_constraint_modes = basis.thermal_constraint_modes;
+    s.reduction.thermal_constraint_modes = Some(basis.thermal_constraint_modes);
     s.reduction.thermally_induced_modes = basis.thermally_induced_modes;
     s
 }
