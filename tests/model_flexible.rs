@@ -132,6 +132,74 @@ fn bar_alone_at_rest_follows_the_conduction_series() {
     assert!((last(&rec, "heat_stored") - m_c * (last(&rec, "T_mean") - 293.15)).abs() < 1e-6 * m_c * 100.0);
 }
 
+/// θ(x, t) of the same bar (insulated at x = L, at rest from T_ref) whose end x = 0 follows
+/// T_ref + A sin ωt: θ = A sin ωt + Σ b_n(t) sin(λ_n x), λ_n = (2n − 1)π / 2L, with
+/// b_n' = −α λ_n² b_n − A ω cos(ωt) c_n, c_n = 4 / ((2n − 1)π) (the series of 1), b_n(0) = 0:
+/// b_n = −A ω c_n (k cos ωt + ω sin ωt − k e^{−kt}) / (k² + ω²), k = α λ_n².
+fn sine_end_series(x: f64, t: f64, amplitude: f64, omega: f64) -> f64 {
+    let (a, l) = (45.0 / (7870.0 * 460.0), 0.1);
+    let w = omega;
+    let s: f64 = (0..2000)
+        .map(|n| {
+            let m = (2 * n + 1) as f64 * std::f64::consts::PI;
+            let lam = m / (2.0 * l);
+            let k = a * lam * lam;
+            let b = -amplitude * w * (4.0 / m) * (k * (w * t).cos() + w * (w * t).sin() - k * (-k * t).exp())
+                / (k * k + w * w);
+            b * (lam * x).sin()
+        })
+        .sum();
+    293.15 + amplitude * (w * t).sin() + s
+}
+
+/// The standard 1D transient conduction benchmark at default reduction settings: the bar's
+/// end follows a sine (period 100 s, 20 K, as a 1 s table; the bar's slowest time constant
+/// is 330 s), the other end insulated, over three periods. No reduction table: 6 thermal modes and the inferred time scales.
+#[test]
+fn sine_end_temperature_follows_its_series_at_default_reduction_settings() {
+    let (amplitude, period, end, dt) = (20.0, 100.0, 300.0, 1.0);
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let n = (end / dt) as usize;
+    let times: Vec<String> = (0..=n).map(|k| format!("{}", dt * k as f64)).collect();
+    let values: Vec<String> =
+        (0..=n).map(|k| format!("{}", 293.15 + amplitude * (omega * dt * k as f64).sin())).collect();
+    let text = scene_text("bar_heat_conduction.toml")
+        .replace("reduction = { thermal_modes = 6, thermal_time_scales = [3.0, 10.0, 30.0, 100.0, 300.0] }\n", "")
+        .replace(
+            "temperature = 393.15",
+            &format!("temperature = {{ time = [{}], value = [{}] }}", times.join(", "), values.join(", ")),
+        )
+        .replace("end_time = 600.0", &format!("end_time = {end}"));
+    assert!(!text.contains("thermal_time_scales") && text.contains("end_time = 300"), "test setup");
+    let worst_of = |text: &str, dir: &str| {
+        let rec = run(&model(text, &temp_dir(dir)));
+        let t = rec.column("time").expect("a history column");
+        let mut worst: f64 = 0.0;
+        for (x, name) in [(0.025, "T_25mm"), (0.05, "T_50mm"), (0.1, "T_far_end")] {
+            let col = rec.column(name).expect("a history column");
+            for k in 0..t.len() {
+                worst = worst.max((col[k] - sine_end_series(x, t[k], amplitude, omega)).abs());
+            }
+        }
+        worst
+    };
+    let worst = worst_of(&text, "sine-end");
+    // The same with the static constraint modes only (no time scales).
+    let static_only = worst_of(
+        &text.replace("effects = {", "reduction = { thermal_time_scales = [] }\neffects = {"),
+        "sine-end-static",
+    );
+    println!(
+        "sine end, default reduction: interior temperatures within {worst:.3e} K of the series ({:.3} % of the \
+         amplitude); static constraint modes only: {static_only:.3e} K ({:.2} %)",
+        100.0 * worst / amplitude,
+        100.0 * static_only / amplitude
+    );
+    // The target: 0.5 % of the amplitude (the 1 s table's own interpolation error is 0.05 %).
+    assert!(worst < 5e-3 * amplitude, "off the series by {worst} K");
+    assert!(static_only > 5e-3 * amplitude, "the static basis was expected to miss the target: {static_only} K");
+}
+
 /// The four-bar's kinematics depend only on its pin-to-pin distances: with the coupler's and
 /// the rocker's current chord lengths (their elongation probes, heating and elastic
 /// stretch included) Freudenstein's equation gives the rocker angle exactly.
