@@ -11,7 +11,12 @@ use thermoflex::scene::{
 
 fn main() {
     let face_set = |set: &str| FaceSelection { set: set.into(), within: None };
-    let interface = |name: &str| InterfaceSpec { name: name.into(), faces: face_set(name), master: None };
+    let interface = |name: &str| InterfaceSpec {
+        name: name.into(),
+        faces: face_set(name),
+        master: None,
+        coupling: Default::default(),
+    };
     let scene = Scene {
         name: "slider_crank_heated".into(),
         body: BodySpec {

@@ -49,6 +49,7 @@ mod model_shorthand;
 mod output_csv_vtk;
 mod output_plots;
 mod reduction_cb;
+mod reduction_distributing;
 mod reduction_file;
 mod reduction_thermal_shifted;
 mod scene_errors;

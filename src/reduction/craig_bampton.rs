@@ -133,7 +133,8 @@ pub fn reduce_with_progress(
             .map_err(|e| ReductionError::Setup { key: format!("interfaces[{k}].faces"), message: e.to_string() })?;
         let nodes = fe::face_nodes(&faces);
         let master = spec.master.map(Vector3::from).unwrap_or_else(|| centroid(&mesh, &nodes));
-        interfaces.push(Interface { name: spec.name.clone(), nodes, master });
+        let distributing = spec.coupling == super::Coupling::Distributing;
+        interfaces.push(Interface { name: spec.name.clone(), nodes, master, distributing });
     }
     if interfaces.is_empty() {
         return Err(ReductionError::Setup {
@@ -175,7 +176,7 @@ pub fn reduce_with_progress(
     let n_t = thermal.as_ref().map_or(0, |t| t.b_tt.ncols());
 
     // ---- structural part ----
-    let structure = StructuralDofs::new(&mesh, &interfaces, body.frame);
+    let structure = StructuralDofs::new(&mesh, &interfaces, body.frame)?;
     let elastic = effects.elasticity && !body.rigid;
     let expands = effects.thermal_expansion && !body.rigid && thermal.is_some();
     let n_red = structure.n_red();
@@ -343,6 +344,7 @@ struct Interface {
     name: String,
     nodes: Vec<usize>,
     master: Vector3<f64>,
+    distributing: bool,
 }
 
 struct Patch {
@@ -447,9 +449,12 @@ fn body_frame(spec: FrameSpec, interfaces: &[Interface]) -> Result<Frame, Reduct
     }
 }
 
-/// Structural dof bookkeeping: reduced dofs are [internal node dofs (i) | retained master
-/// dofs (c)]; the reference-condition master dofs are dropped (zero). Slave nodes of an
-/// interface follow its master rigidly: u_s = u_m + θ_m × (x_s − x_m).
+/// Structural dof bookkeeping: reduced dofs are [internal dofs (i) | retained master dofs
+/// (c)]; the reference-condition master dofs are dropped (zero). Face nodes of a rigid
+/// interface follow its master rigidly: u_s = u_m + θ_m × (x_s − x_m). Face nodes of a
+/// distributing interface are internal dofs, but for six of them (the best-conditioned
+/// choice), which the interface's equations m = G u_face (the master motion is the
+/// least-squares rigid fit of the face's) express through the master and the others.
 struct StructuralDofs {
     n_i: usize,
     /// For each interface and each of its 6 master dofs: reduced index, or None if it is a
@@ -461,20 +466,41 @@ struct StructuralDofs {
 }
 
 impl StructuralDofs {
-    fn new(mesh: &Mesh, interfaces: &[Interface], frame: FrameSpec) -> Self {
+    fn new(mesh: &Mesh, interfaces: &[Interface], frame: FrameSpec) -> Result<Self, ReductionError> {
         let n = mesh.nodes.len();
         let mut slave_of = vec![None; n];
-        for (k, i) in interfaces.iter().enumerate() {
+        for (k, i) in interfaces.iter().enumerate().filter(|(_, i)| !i.distributing) {
             for &a in &i.nodes {
                 slave_of[a] = Some(k);
             }
         }
-        let mut internal_index = vec![None; n];
+        // The six dependent dofs of each distributing interface and its equations.
+        let mut fits: Vec<Option<DistributingFit>> = Vec::new();
+        for (k, i) in interfaces.iter().enumerate() {
+            fits.push(match i.distributing {
+                true => {
+                    Some(DistributingFit::new(mesh, i).map_err(|message| ReductionError::Setup {
+                        key: format!("interfaces[{k}].coupling"),
+                        message,
+                    })?)
+                }
+                false => None,
+            });
+        }
+        let mut dependent = vec![None; 3 * n];
+        for (k, f) in fits.iter().enumerate() {
+            if let Some(f) = f {
+                for (j, &d) in f.dependent.iter().enumerate() {
+                    dependent[d] = Some((k, j));
+                }
+            }
+        }
+        let mut dof_index = vec![None; 3 * n];
         let mut n_i = 0;
-        for a in 0..n {
-            if slave_of[a].is_none() {
-                internal_index[a] = Some(n_i);
-                n_i += 3;
+        for d in 0..3 * n {
+            if slave_of[d / 3].is_none() && dependent[d].is_none() {
+                dof_index[d] = Some(n_i);
+                n_i += 1;
             }
         }
         // Reference conditions: chord frame = end0 translations + end0 roll + end1
@@ -501,27 +527,41 @@ impl StructuralDofs {
         for a in 0..n {
             for d in 0..3 {
                 let mut row = Vec::new();
-                match slave_of[a] {
-                    None => row.push((internal_index[a].expect("internal node") + d, 1.0)),
-                    Some(k) => {
-                        let r = Vector3::from(mesh.nodes[a]) - masters[k];
-                        let idx: &[Option<usize>; 6] = &master_index[k];
-                        if let Some(j) = idx[d] {
-                            row.push((j, 1.0));
+                if let Some(i) = dof_index[3 * a + d] {
+                    row.push((i, 1.0));
+                } else if let Some((k, j)) = dependent[3 * a + d] {
+                    // u_D = H (m − G_I u_I): H_j· on the retained master dofs, −(H G_I)_j·
+                    // on the face's other dofs (all internal).
+                    let f = fits[k].as_ref().expect("a distributing interface's fit");
+                    for (e, slot) in master_index[k].iter().enumerate() {
+                        if let (Some(m), true) = (slot, f.h[(j, e)] != 0.0) {
+                            row.push((*m, f.h[(j, e)]));
                         }
-                        // u_s,d gains (θ × r)_d: the coefficient of θ_e is (e_e × r)_d.
-                        for e in 0..3 {
-                            let c = Vector3::ith(e, 1.0).cross(&r)[d];
-                            if let (Some(j), true) = (idx[3 + e], c != 0.0) {
-                                row.push((j, c));
-                            }
+                    }
+                    for (c, &dof) in f.independent.iter().enumerate() {
+                        let v = f.e[(j, c)];
+                        if v != 0.0 {
+                            row.push((dof_index[dof].expect("an independent face dof is internal"), -v));
+                        }
+                    }
+                } else if let Some(k) = slave_of[a] {
+                    let r = Vector3::from(mesh.nodes[a]) - masters[k];
+                    let idx: &[Option<usize>; 6] = &master_index[k];
+                    if let Some(j) = idx[d] {
+                        row.push((j, 1.0));
+                    }
+                    // u_s,d gains (θ × r)_d: the coefficient of θ_e is (e_e × r)_d.
+                    for e in 0..3 {
+                        let c = Vector3::ith(e, 1.0).cross(&r)[d];
+                        if let (Some(j), true) = (idx[3 + e], c != 0.0) {
+                            row.push((j, c));
                         }
                     }
                 }
                 rows.push(row);
             }
         }
-        StructuralDofs { n_i, master_index, n_c, rows }
+        Ok(StructuralDofs { n_i, master_index, n_c, rows })
     }
 
     fn n_i(&self) -> usize {
@@ -621,6 +661,90 @@ impl StructuralDofs {
             }
         }
         (t, r)
+    }
+}
+
+/// A distributing interface's equations m = G u_face: m = (t, θ) minimises
+/// Σ_a |u_a − t − θ × (x_a − x_m)|² over the face nodes a (equal weights), so
+/// G = N⁻¹ [R_1ᵀ … R_nᵀ] with R_a = [I | −[r_a]×], N = Σ R_aᵀ R_a (exact for rigid motions).
+/// Six face dofs D with a well-conditioned G_D are eliminated: u_D = H (m − G_I u_I),
+/// H = G_D⁻¹; `e` = H G_I.
+struct DistributingFit {
+    dependent: Vec<usize>,
+    independent: Vec<usize>,
+    h: DMatrix<f64>,
+    e: DMatrix<f64>,
+}
+
+impl DistributingFit {
+    fn new(mesh: &Mesh, interface: &Interface) -> Result<Self, String> {
+        let dofs: Vec<usize> = interface.nodes.iter().flat_map(|&a| [3 * a, 3 * a + 1, 3 * a + 2]).collect();
+        let mut rt = DMatrix::zeros(6, dofs.len());
+        for (c, &a) in interface.nodes.iter().enumerate() {
+            let r = Vector3::from(mesh.nodes[a]) - interface.master;
+            for d in 0..3 {
+                // Column 3c + d of [R_aᵀ]: the unit translation e_d, and (−[r]×)ᵀ e_d = r × e_d.
+                rt[(d, 3 * c + d)] = 1.0;
+                let w = r.cross(&Vector3::ith(d, 1.0));
+                for e in 0..3 {
+                    rt[(3 + e, 3 * c + d)] = w[e];
+                }
+            }
+        }
+        let normal = &rt * rt.transpose();
+        // N is singular for fewer than three nodes or nodes on one line: the face's motion
+        // then does not fix the master's rotation about that line.
+        let scale = normal.diagonal().amax();
+        let singular = || {
+            format!(
+                "interface `{}`: a distributing coupling needs at least three face nodes not on one line ({} nodes)",
+                interface.name,
+                interface.nodes.len()
+            )
+        };
+        let eig = nalgebra::SymmetricEigen::new(normal.clone());
+        if !(scale > 0.0) || eig.eigenvalues.min() <= 1e-12 * scale {
+            return Err(singular());
+        }
+        let g = normal.lu().solve(&rt).ok_or_else(singular)?;
+        // Greedy full pivoting picks six columns of G that are well conditioned together.
+        let mut work = g.clone();
+        let mut chosen: Vec<usize> = Vec::new();
+        for r in 0..6 {
+            let mut best = (0.0, r, 0);
+            for row in r..6 {
+                for col in (0..dofs.len()).filter(|c| !chosen.contains(c)) {
+                    if work[(row, col)].abs() > best.0 {
+                        best = (work[(row, col)].abs(), row, col);
+                    }
+                }
+            }
+            let (_, pr, pc) = best;
+            work.swap_rows(r, pr);
+            let pivot = work[(r, pc)];
+            if pivot != 0.0 {
+                for row in r + 1..6 {
+                    let f = work[(row, pc)] / pivot;
+                    if f != 0.0 {
+                        for col in 0..dofs.len() {
+                            work[(row, col)] -= f * work[(r, col)];
+                        }
+                    }
+                }
+            }
+            chosen.push(pc);
+        }
+        let others: Vec<usize> = (0..dofs.len()).filter(|c| !chosen.contains(c)).collect();
+        let g_d = DMatrix::from_fn(6, 6, |i, j| g[(i, chosen[j])]);
+        let g_i = DMatrix::from_fn(6, others.len(), |i, j| g[(i, others[j])]);
+        let h = g_d.lu().try_inverse().ok_or_else(singular)?;
+        let e = &h * g_i;
+        Ok(DistributingFit {
+            dependent: chosen.iter().map(|&c| dofs[c]).collect(),
+            independent: others.iter().map(|&c| dofs[c]).collect(),
+            h,
+            e,
+        })
     }
 }
 

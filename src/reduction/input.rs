@@ -7,7 +7,7 @@ use super::{Effects, PatchKind};
 use crate::fe::{FaceSelection, HeatCapacity, Material, MeshSource};
 use serde::{Deserialize, Serialize};
 
-/// A structural interface: a face set rigidly (RBE2-like) coupled to a 6-dof master node.
+/// A structural interface: a face set coupled to a 6-dof master node.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceSpec {
@@ -16,6 +16,28 @@ pub struct InterfaceSpec {
     /// Master node position (body frame, m); default: the centroid of the face set's nodes.
     #[serde(default)]
     pub master: Option<[f64; 3]>,
+    /// How the face follows the master (default: rigidly).
+    #[serde(default, skip_serializing_if = "Coupling::is_rigid")]
+    pub coupling: Coupling,
+}
+
+/// How an interface's face nodes are tied to its master.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// RBE2-like: every face node moves with the master as a rigid body; the face cannot
+    /// deform (nor expand when heated).
+    #[default]
+    Rigid,
+    /// RBE3-like: the master's motion is the least-squares rigid fit of the face nodes'
+    /// motion (equal weights); the face deforms freely.
+    Distributing,
+}
+
+impl Coupling {
+    fn is_rigid(&self) -> bool {
+        *self == Coupling::Rigid
+    }
 }
 
 /// How the body frame is attached to the body.

@@ -16,7 +16,7 @@ pub mod invariants;
 pub mod linalg;
 
 pub use craig_bampton::{ReductionError, ReductionReport, Stage, reduce, reduce_with_progress};
-pub use input::{BodyInput, FrameSpec, InterfaceSpec, PatchInput, ReductionSettings};
+pub use input::{BodyInput, Coupling, FrameSpec, InterfaceSpec, PatchInput, ReductionSettings};
 
 use crate::fe::Material;
 use nalgebra::{DMatrix, DVector};
