@@ -361,19 +361,30 @@ fn heat_flux_scene_stays_above_the_ambient_and_matches_a_converged_reference() {
     check_scene("scenes/slider_crank_heat_flux.toml", "flux", None, 3.0);
 }
 
-#[test]
-fn heated_four_bar_coupler_stays_within_its_bounds() {
-    // A general scene: the coupler's band ramped to 593.15 K over 0.5 s of a 1 s run, the
-    // rocker unheated. Bounds only (the reference above is for the rod scenes).
-    let out = temp("four-bar");
-    simulate("scenes/four_bar_heated.toml", &out);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (t, _, temps) in frames(&out, "coupler") {
-        for v in temps {
-            assert!((AMBIENT - 1.0..=594.15).contains(&v), "coupler at t = {t} s: a node at {v:.2} K");
-            lo = lo.min(v);
-            hi = hi.max(v);
+/// Runs a general scene and checks every frame of each named body against [T_ref − 1 K,
+/// highest applied + 1 K].
+fn bounds_only(scene: &str, name: &str, bodies: &[(&str, f64)]) {
+    let out = temp(name);
+    simulate(scene, &out);
+    for (body, highest) in bodies {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (t, _, temps) in frames(&out, body) {
+            for v in temps {
+                assert!((AMBIENT - 1.0..=highest + 1.0).contains(&v), "{name} {body} at t = {t} s: a node at {v:.2} K");
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
         }
+        println!("{name} {body}: nodal temperatures {lo:.3} … {hi:.3} K");
     }
-    println!("four-bar coupler: nodal temperatures {lo:.3} … {hi:.3} K");
+}
+
+#[test]
+fn the_other_heated_scenes_stay_within_their_bounds() {
+    // The four-bar's coupler band ramped to 593.15 K over 0.5 s of a 1 s run; the twin
+    // slider-crank's rods to 693.15 K and 493.15 K; the cantilever's side to 393.15 K over
+    // 1 s of 20 s. Bounds only (the reference above is for the single-rod scenes).
+    bounds_only("scenes/four_bar_heated.toml", "four-bar", &[("coupler", 593.15)]);
+    bounds_only("scenes/twin_slider_crank.toml", "twin", &[("rod_a", 693.15), ("rod_b", 493.15)]);
+    bounds_only("scenes/cantilever_heated.toml", "cantilever", &[("bar", 393.15)]);
 }
