@@ -32,8 +32,8 @@ fn simulate(scene: &str, out: &Path) {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 }
 
-/// Every VTU frame of `body` in `out`: (time, node positions, nodal temperatures).
-fn frames(out: &Path, body: &str) -> Vec<(f64, Vec<[f64; 3]>, Vec<f64>)> {
+/// Every VTU frame of `body` in `out`: (time, nodal temperatures).
+fn frames(out: &Path, body: &str) -> Vec<(f64, Vec<f64>)> {
     let entries = read_pvd(&out.join(format!("{body}.pvd"))).expect("pvd");
     assert!(entries.len() > 10, "{} frames", entries.len());
     entries
@@ -42,7 +42,7 @@ fn frames(out: &Path, body: &str) -> Vec<(f64, Vec<[f64; 3]>, Vec<f64>)> {
             let g = read_vtu(&out.join(&e.file)).expect("vtu");
             let f = g.point_data.iter().find(|f| f.name == "temperature").expect("temperature field");
             let FieldValues::Scalar(t) = &f.values else { panic!("scalar temperature") };
-            (e.time, g.points.clone(), t.clone())
+            (e.time, t.clone())
         })
         .collect()
 }
@@ -260,7 +260,7 @@ fn check_scene(file: &str, name: &str, upper: Option<f64>, point_tolerance: f64)
     simulate(file, &out);
     let frames = frames(&out, "rod");
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (t, _, temps) in &frames {
+    for (t, temps) in &frames {
         let (l, h) = temps.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
         assert!(l >= AMBIENT - 1.0, "{name}: frame at t = {t} s has a node at {l:.2} K, below {AMBIENT} K − 1 K");
         if let Some(u) = upper {
@@ -307,7 +307,7 @@ fn check_scene(file: &str, name: &str, upper: Option<f64>, point_tolerance: f64)
     let s = scene::load(Path::new(file)).expect("scene");
     let mesh = thermoflex::fe::build_mesh(&s.body.graded_mesh(), Path::new("scenes")).expect("mesh");
     let nodes = &mesh.nodes;
-    assert_eq!(nodes.len(), frames[0].2.len(), "the frames' nodes are the mesh's");
+    assert_eq!(nodes.len(), frames[0].1.len(), "the frames' nodes are the mesh's");
     // The band's edge on the surface is a singular line of the exact solution (the surface
     // condition jumps from prescribed to convective, the gradient grows as d^(-1/2) towards
     // it): no finite mesh matches a point value there, so the comparison keeps the nodes at
@@ -315,7 +315,7 @@ fn check_scene(file: &str, name: &str, upper: Option<f64>, point_tolerance: f64)
     const EDGE_GAP: f64 = 1e-3;
     let mut worst = (0.0_f64, 0.0, [0.0; 3]);
     let mut near_edge = 0.0_f64;
-    for (t, _, temps) in &frames {
+    for (t, temps) in &frames {
         let s = (t / reference.dt).round() as usize;
         for (a, x) in nodes.iter().enumerate() {
             if x[0] < p.band.0 - 0.015 || x[0] > p.band.1 + 0.015 {
@@ -368,7 +368,7 @@ fn bounds_only(scene: &str, name: &str, bodies: &[(&str, f64)]) {
     simulate(scene, &out);
     for (body, highest) in bodies {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (t, _, temps) in frames(&out, body) {
+        for (t, temps) in frames(&out, body) {
             for v in temps {
                 assert!((AMBIENT - 1.0..=highest + 1.0).contains(&v), "{name} {body} at t = {t} s: a node at {v:.2} K");
                 lo = lo.min(v);

@@ -33,16 +33,19 @@ pub const MAX_LAYERS: usize = 1_000_000;
 /// The number of layers [`axial_stations`] makes, without making them (cheap: a scene's
 /// size check runs it before anything is built).
 pub fn axial_layer_count(length: f64, layers: usize, refine: Option<&AxialRefinement>) -> Result<usize, FeError> {
-    Ok(Grading::new(length, layers, refine)?.segments.iter().map(|s| s.layers).sum())
+    match refine {
+        None => Ok(layers),
+        Some(r) => Ok(Grading::new(length, layers, r)?.segments.iter().map(|s| s.layers).sum()),
+    }
 }
 
 /// Layer boundaries x₀ = 0 < x₁ < … < x_n = `length` for `layers` uniform layers, graded
 /// towards the stations of `refine` if given.
 pub fn axial_stations(length: f64, layers: usize, refine: Option<&AxialRefinement>) -> Result<Vec<f64>, FeError> {
-    if refine.is_none() {
+    let Some(r) = refine else {
         return Ok((0..=layers).map(|k| length * k as f64 / layers as f64).collect());
-    }
-    let grading = Grading::new(length, layers, refine)?;
+    };
+    let grading = Grading::new(length, layers, r)?;
     let mut stations = vec![0.0];
     for seg in &grading.segments {
         let total = grading.count(seg, seg.b);
@@ -79,13 +82,9 @@ struct Grading {
 }
 
 impl Grading {
-    fn new(length: f64, layers: usize, refine: Option<&AxialRefinement>) -> Result<Grading, FeError> {
+    fn new(length: f64, layers: usize, r: &AxialRefinement) -> Result<Grading, FeError> {
         let hu = length / layers as f64;
         let err = |m: String| Err(FeError::Mesh(format!("axial refinement: {m}")));
-        let Some(r) = refine else {
-            let seg = Segment { a: 0.0, b: length, refined: (false, false), layers };
-            return Ok(Grading { hu, s: hu, k: 1.0, segments: vec![seg] });
-        };
         let size = r.size.unwrap_or(hu);
         if !(size.is_finite() && size > 0.0) {
             return err(format!("size = {size} m (must be > 0)"));
