@@ -197,12 +197,22 @@ fn a_tiny_step_is_refused_and_a_long_run_reports_progress_without_a_terminal() {
     assert!(err.contains("simulate four_bar_rigid: 50%") && err.contains("100%"), "{err}");
 }
 
-/// Ctrl-C during a run keeps its output: the history so far, the summary (not completed,
-/// the interruption named) and the flexible bodies' PVD over the frames written. A second
-/// run into the same folder leaves no frames of the first beside its own.
+/// Ctrl-C (SIGINT) or SIGTERM during a run keeps its output: the history so far (renamed
+/// into place, no partial files left), the summary (not completed, the signal named) and the
+/// flexible bodies' PVD over the frames written. A second run into the same folder leaves no
+/// frames of the first beside its own.
 #[test]
 fn an_interrupted_run_keeps_its_output_and_a_rerun_leaves_no_stale_frames() {
-    let out = temp("interrupted");
+    interrupted_run(libc::SIGINT, "Ctrl-C (SIGINT)");
+}
+
+#[test]
+fn a_run_stopped_by_sigterm_keeps_its_output() {
+    interrupted_run(libc::SIGTERM, "SIGTERM");
+}
+
+fn interrupted_run(signal: libc::c_int, named: &str) {
+    let out = temp(&format!("interrupted-{signal}"));
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cantilever_heated.toml");
     let mut child = Command::new(env!("CARGO_BIN_EXE_thermoflex"))
         .args(["simulate", scene.to_str().unwrap(), "--end-time", "1000", "--out"])
@@ -219,13 +229,22 @@ fn an_interrupted_run_keeps_its_output_and_a_rerun_leaves_no_stale_frames() {
     }
     std::thread::sleep(std::time::Duration::from_millis(200));
     // SAFETY: sending a signal to our own child process.
-    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    unsafe { libc::kill(child.id() as libc::pid_t, signal) };
     let status = child.wait().unwrap();
     assert!(!status.success(), "an interrupted run exits non-zero");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary written")).unwrap();
     assert_eq!(summary["completed"], false);
-    assert!(summary["error"].as_str().unwrap().contains("interrupted"), "{summary}");
+    let error = summary["error"].as_str().unwrap();
+    assert!(error.contains("interrupted") && error.contains(named), "{summary}");
+    let partial: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .chain(std::fs::read_dir(out.join("vtk")).unwrap())
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".partial"))
+        .collect();
+    assert!(partial.is_empty(), "files left under their partial names: {partial:?}");
     let h = read_history(&out.join("history.csv")).unwrap();
     assert!(h.column("time").unwrap().len() > 1);
     let frames = thermoflex::output::vtk::read_pvd(&out.join("bar.pvd")).unwrap();
@@ -287,4 +306,34 @@ fn a_body_outside_the_linear_range_is_warned_about() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(stiff.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["warnings"].as_array().map(|w| w.len()), Some(0), "{summary}");
+}
+
+/// An output folder holding another scene's run is refused unless --overwrite (which clears
+/// it: none of the old run's files stay); rerunning the same scene replaces its own output;
+/// a folder with files thermoflex did not write is refused even with --overwrite.
+#[test]
+fn a_folder_holding_another_runs_output_is_refused_unless_overwrite() {
+    let out = temp("another-run");
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let (cantilever, four_bar) = (scenes.join("cantilever_heated.toml"), scenes.join("four_bar_rigid.toml"));
+    let first = simulate(&[cantilever.to_str().unwrap(), "--end-time", "0.02"], &out);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert!(out.join("bar.pvd").exists());
+    let again = simulate(&[cantilever.to_str().unwrap(), "--end-time", "0.02"], &out);
+    assert!(again.status.success(), "the same scene reruns into its folder: {}", String::from_utf8_lossy(&again.stderr));
+    let other = simulate(&[four_bar.to_str().unwrap(), "--end-time", "0.02"], &out);
+    assert!(!other.status.success());
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(err.contains("scene `cantilever_heated`") && err.contains("--overwrite"), "{err}");
+    assert!(out.join("bar.pvd").exists(), "a refused run touches nothing");
+    let forced = simulate(&[four_bar.to_str().unwrap(), "--end-time", "0.02", "--overwrite"], &out);
+    assert!(forced.status.success(), "{}", String::from_utf8_lossy(&forced.stderr));
+    assert!(!out.join("bar.pvd").exists() && !out.join("vtk").exists() && !out.join("tip.png").exists());
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("four_bar_rigid"), "{summary}");
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let mixed = simulate(&[four_bar.to_str().unwrap(), "--end-time", "0.02", "--overwrite"], &out);
+    assert!(!mixed.status.success());
+    assert!(String::from_utf8_lossy(&mixed.stderr).contains("notes.txt"));
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
 }

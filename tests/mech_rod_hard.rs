@@ -10,7 +10,7 @@ use crate::mech_rod_common;
 use mech_rod_common::*;
 use std::f64::consts::PI;
 use thermoflex::model::monolithic::{self, SceneModel};
-use thermoflex::model::{ROD, SLIDER};
+use thermoflex::model::{ROD, Recorder, RunReport, SLIDER, build_system, general_form, simulate};
 use thermoflex::reduction::ReducedBody;
 use thermoflex::scene::{MechanismSpec, MeshSource, PatchLoad, Scene, Signal};
 use thermoflex::solver::GeneralizedAlpha;
@@ -674,4 +674,124 @@ fn newton_tolerance_error_and_cost() {
     }
     eprintln!("iterations per step: {it_loose} (1e-6), {it_default} (1e-9), {it_tight} (1e-12)");
     assert!(it_loose < it_default && it_default < it_tight, "{it_loose} {it_default} {it_tight}");
+}
+
+// The hard cases as a user runs them: through the general form and `model::simulate`, as
+// `thermoflex simulate` does, with the scene's own solver settings (ρ∞ = 0.8, the default
+// Newton options) and only the case's keys changed. The hand-tuned variants above (ρ∞ = 0.5)
+// are extra cases.
+
+/// `thermoflex simulate`'s run of a format-1 scene: the history and the report.
+fn run_as_simulate(scene: &Scene, rb: &ReducedBody) -> (Recorder, RunReport) {
+    let mut rod = rb.clone();
+    rod.name = "rod".into();
+    let general = general_form(scene, &rod).expect("general form").expect("a mechanism");
+    let model = build_system(&general, &[rod]).expect("model builds");
+    let mut rec = Recorder::default();
+    let report = simulate(&model, &mut rec);
+    (rec, report)
+}
+
+/// Largest |a − b| of column `name` at the sample times the two histories share.
+fn max_difference(a: &Recorder, b: &Recorder, name: &str) -> f64 {
+    let (ta, tb) = (a.column("time").unwrap(), b.column("time").unwrap());
+    let (ya, yb) = (a.column(name).unwrap(), b.column(name).unwrap());
+    ta.iter()
+        .zip(&ya)
+        .filter_map(|(t, y)| tb.iter().position(|s| (s - t).abs() < 1e-12).map(|j| (y - yb[j]).abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn fine_mesh_high_modes_large_step_at_the_scene_settings() {
+    // 24 structural modes at h = 1e-3 s with the scene's ρ∞ = 0.8: the full step diverges
+    // in Newton; the step is split into substeps and the run completes on the user's grid.
+    let mut scene = load_scene("slider_crank_elastic");
+    scene.reduction.structural_modes = 24;
+    scene.solver.step = 1e-3;
+    assert_eq!(scene.solver.rho_inf, 0.8, "the case is about the scene's own ρ∞");
+    let rb = reduce(&scene);
+    let (rec, report) = run_as_simulate(&scene, &rb);
+    eprintln!("{report:?}");
+    assert!(report.completed(), "{:?}", report.failure);
+    assert!(report.split_steps > 0, "the case must need substeps: {report:?}");
+    assert_eq!(rec.rows.len(), 21, "the output grid is the scene's (every 10 steps of 0.2 s)");
+    let l = rod_length(&rb);
+    let (t, phi, xs) =
+        (rec.column("time").unwrap(), rec.column("crank_angle").unwrap(), rec.column("slider_position").unwrap());
+    let dy = rec.column("rod_midspan_deflection_y").unwrap();
+    let dz = rec.column("rod_midspan_deflection_z").unwrap();
+    let d_max = dy.iter().zip(&dz).map(|(y, z)| y.hypot(*z)).fold(0.0, f64::max);
+    let xs_err = phi.iter().zip(&xs).map(|(p, x)| (x - x_s(l, *p)).abs()).fold(0.0, f64::max);
+    eprintln!(
+        "max deflection {d_max:e} m, max |x_s − rigid| {xs_err:e} m at {} samples to t = {}",
+        t.len(),
+        t[t.len() - 1]
+    );
+    // As the ρ∞ = 0.5 case: an unstable run leaves 0.1 L and 1e-3 m.
+    assert!(d_max < 0.1 * l && xs_err < 1e-3, "deflection {d_max:e}, slider {xs_err:e}");
+}
+
+/// The scene run at 20 times its step against the run at its own step.
+fn twenty_times_the_step(name: &str) -> (RunReport, Recorder, Recorder) {
+    let mut scene = load_scene(name);
+    let rb = reduce(&scene);
+    let (fine, fine_report) = run_as_simulate(&scene, &rb);
+    assert!(fine_report.completed() && fine_report.split_steps == 0, "{fine_report:?}");
+    scene.solver.step *= 20.0;
+    scene.output.every = 1;
+    let (coarse, report) = run_as_simulate(&scene, &rb);
+    eprintln!("{name} at 20 h: {report:?}");
+    assert!(report.completed(), "{:?}", report.failure);
+    (report, coarse, fine)
+}
+
+#[test]
+fn default_elastic_and_heated_scenes_at_twenty_times_their_step() {
+    for name in ["slider_crank_elastic", "slider_crank_heated"] {
+        let (report, coarse, fine) = twenty_times_the_step(name);
+        assert_eq!(report.steps, 100);
+        // What 2e-3 s resolves: the slider (a rigid-body motion, 74 mm of travel) to
+        // 2.7e-6 m measured; the temperatures (time scales of seconds) to 1.2e-3 K of T_mean.
+        // The rod's bending vibration (the start-up transient at its first mode, a few ms of
+        // period) is not resolved at this step and is not compared.
+        let slider = max_difference(&coarse, &fine, "slider_position");
+        let t_mean = max_difference(&coarse, &fine, "rod_T_mean");
+        eprintln!("{name}: slider {slider:e} m, T_mean {t_mean:e} K");
+        assert!(slider < 2e-5, "{name}: slider differs by {slider:e} m");
+        assert!(t_mean < 1e-2, "{name}: T_mean differs by {t_mean:e} K");
+    }
+}
+
+#[test]
+fn resonance_at_twenty_steps_per_revolution_at_the_scene_settings() {
+    // The resonance case above through `simulate` at the scene's ρ∞ = 0.8, at 20 steps per
+    // revolution (the coarsest a user might pick) against 100.
+    let mut scene = load_scene("slider_crank_elastic");
+    set_axial_divisions(&mut scene, 15);
+    let rb = reduce(&scene);
+    let omega = 2.0 * PI * rb.frequencies_hz[0] * PI * PI / 22.373;
+    set_speed(&mut scene, omega);
+    let Some(MechanismSpec::SliderCrank { crank_length, .. }) = scene.mechanism.as_mut() else { unreachable!() };
+    *crank_length *= (150.0 / omega).powi(2);
+    let period = 2.0 * PI / omega;
+    scene.solver.end_time = 10.0 * period;
+    scene.output.every = 1;
+    let envelope = |steps_per_rev: usize| -> (Vec<f64>, RunReport) {
+        let mut s = scene.clone();
+        s.solver.step = period / steps_per_rev as f64;
+        let (rec, report) = run_as_simulate(&s, &rb);
+        assert!(report.completed(), "{steps_per_rev} steps per revolution: {:?}", report.failure);
+        let (dy, dz) =
+            (rec.column("rod_midspan_deflection_y").unwrap(), rec.column("rod_midspan_deflection_z").unwrap());
+        let d: Vec<f64> = dy.iter().zip(&dz).map(|(y, z)| y.hypot(*z)).collect();
+        (d[1..].chunks(2 * steps_per_rev).map(|c| c.iter().copied().fold(0.0, f64::max)).collect(), report)
+    };
+    let (coarse, report) = envelope(20);
+    let (fine, _) = envelope(100);
+    eprintln!("envelope per 2 rev, 20 steps/rev: {coarse:.4?} ({report:?}); 100: {fine:.4?}");
+    let rel = coarse.iter().zip(&fine).map(|(c, f)| (c - f).abs() / f).fold(0.0, f64::max);
+    eprintln!("largest relative difference 20 vs 100 steps per revolution: {rel:.2e}");
+    assert!(coarse[4] > 2.5 * coarse[0], "no build-up: {coarse:?}");
+    assert!(rel < 0.5, "{coarse:?} vs {fine:?}");
 }

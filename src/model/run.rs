@@ -135,6 +135,11 @@ pub struct RunReport {
     pub max_iterations_in_step: usize,
     /// Iteration-matrix factorisations.
     pub jacobian_updates: usize,
+    /// Steps whose Newton iteration failed at the full step and were redone in substeps,
+    /// the substeps they took, and the smallest substep, s (0 when none was split).
+    pub split_steps: usize,
+    pub substeps: usize,
+    pub smallest_substep_s: f64,
     /// Why the run stopped early: a solver failure or an observer's error (`None` when it
     /// reached the end time or an observer asked it to stop).
     pub failure: Option<String>,
@@ -144,6 +149,20 @@ impl RunReport {
     /// Whether the run reached its end without a failure.
     pub fn completed(&self) -> bool {
         self.failure.is_none()
+    }
+
+    /// What a user should know about how the run was stepped (empty when every step
+    /// converged at the step size asked for).
+    pub fn warnings(&self) -> Vec<String> {
+        if self.split_steps == 0 {
+            return Vec::new();
+        }
+        vec![format!(
+            "{} of {} steps did not converge at the step size and were redone in {} substeps (smallest {:.3e} s): \
+             the step is close to the largest this model converges at; compare with a smaller step before trusting \
+             the fast dynamics",
+            self.split_steps, self.steps, self.substeps, self.smallest_substep_s
+        )]
     }
 }
 
@@ -182,6 +201,10 @@ pub fn simulate(model: &Model, observer: &mut dyn Observer) -> RunReport {
             report.iterations += stats.iterations;
             report.jacobian_updates += stats.jacobian_updates;
             report.max_iterations_in_step = report.max_iterations_in_step.max(stats.iterations);
+            if stats.substeps > 0 {
+                report.split_steps += 1;
+                report.substeps += stats.substeps;
+            }
             if k % every == 0 || k == n_steps {
                 model.sample(&mut sampler, &solver, &mut row);
                 flow = observer.on_sample(&row)?;
@@ -195,6 +218,7 @@ pub fn simulate(model: &Model, observer: &mut dyn Observer) -> RunReport {
     report.failure = result.err();
     report.wall_s = wall.elapsed().as_secs_f64();
     report.simulated = solver.time();
+    report.smallest_substep_s = solver.stats().smallest_substep;
     if let Err(e) = observer.on_finish(model, &report) {
         report.failure.get_or_insert(e);
     }

@@ -88,13 +88,19 @@ pub fn temperature_contours(
     let rows = (panels.len() as u32).div_ceil(cols);
     let size = (cols * PANEL.0 + BAR_COLUMN, rows * PANEL.1 + TITLE_ROW);
     let layout = Layout { cols, rows, lo, hi, projection };
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => draw(BitMapBackend::new(path, size).into_drawing_area(), title, panels, &layout)
-            .map_err(|e| OutputError::plot(path, e)),
-        Some("svg") => draw(SVGBackend::new(path, size).into_drawing_area(), title, panels, &layout)
-            .map_err(|e| OutputError::plot(path, e)),
-        _ => Err(OutputError::Data(format!("{}: contour files must end in .png or .svg", path.display()))),
+    let ext = path.extension().and_then(|e| e.to_str());
+    if !matches!(ext, Some("png" | "svg")) {
+        return Err(OutputError::Data(format!("{}: contour files must end in .png or .svg", path.display())));
     }
+    super::produce_atomic(path, |tmp| {
+        if ext == Some("png") {
+            draw(BitMapBackend::new(tmp, size).into_drawing_area(), title, panels, &layout)
+                .map_err(|e| OutputError::plot(path, e))
+        } else {
+            draw(SVGBackend::new(tmp, size).into_drawing_area(), title, panels, &layout)
+                .map_err(|e| OutputError::plot(path, e))
+        }
+    })
 }
 
 fn check(panels: &[ContourPanel<'_>]) -> Result<(), OutputError> {

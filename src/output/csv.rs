@@ -1,7 +1,9 @@
 //! CSV time histories: a header of column names, then one row of numbers per output step.
 //!
 //! [`HistoryWriter`] writes rows as they come (buffered), so a long run keeps little in
-//! memory and a crashed run still leaves the rows written so far. Numbers are written with
+//! memory; the file is written under a partial name ([`super::partial_path`]) and renamed
+//! into place when finished, so a killed run leaves its rows under that name and never a
+//! `history.csv` that looks whole. Numbers are written with
 //! Rust's shortest round-trip formatting, so [`read_history`] gives back the exact `f64`s.
 
 use super::OutputError;
@@ -35,9 +37,12 @@ impl HistoryWriter {
                 )));
             }
         }
-        let file = File::create(path).map_err(|e| OutputError::io(path, e))?;
+        // Written under its partial name and renamed into place when finished (or dropped):
+        // a reader never takes a history being written, or a killed run's, for a whole one.
+        let partial = super::partial_path(path);
+        let file = File::create(&partial).map_err(|e| OutputError::io(&partial, e))?;
         let mut out = BufWriter::new(file);
-        writeln!(out, "{}", columns.join(",")).map_err(|e| OutputError::io(path, e))?;
+        writeln!(out, "{}", columns.join(",")).map_err(|e| OutputError::io(&partial, e))?;
         Ok(HistoryWriter { out: Some(out), path: path.to_path_buf(), columns: columns.len(), rows: 0 })
     }
 
@@ -81,12 +86,13 @@ impl HistoryWriter {
         }
     }
 
-    /// Flush and close the file, returning any write error.
+    /// Flush and close the file and move it to its name, returning any write error.
     pub fn finish(mut self) -> Result<(), OutputError> {
         match self.out.take() {
             Some(out) => {
                 let file = out.into_inner().map_err(|e| OutputError::io(&self.path, e.into_error()))?;
-                file.sync_all().map_err(|e| OutputError::io(&self.path, e))
+                file.sync_all().map_err(|e| OutputError::io(&self.path, e))?;
+                std::fs::rename(super::partial_path(&self.path), &self.path).map_err(|e| OutputError::io(&self.path, e))
             }
             None => Ok(()),
         }
@@ -95,9 +101,11 @@ impl HistoryWriter {
 
 impl Drop for HistoryWriter {
     fn drop(&mut self) {
-        // Best effort only: `finish` is the way to see errors.
+        // Best effort only (a panic unwinding through the run): `finish` is the way to see errors.
         if let Some(out) = self.out.as_mut() {
-            let _ = out.flush();
+            if out.flush().is_ok() {
+                let _ = std::fs::rename(super::partial_path(&self.path), &self.path);
+            }
         }
     }
 }

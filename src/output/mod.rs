@@ -12,6 +12,7 @@ pub mod contour;
 pub mod csv;
 pub mod plot;
 mod run_files;
+mod run_folder;
 pub mod vtk;
 
 pub use body_files::{TemperatureContours, VtkSeries};
@@ -19,11 +20,38 @@ pub use contour::{ContourPanel, Projection, temperature_contours};
 pub use csv::{History, HistoryWriter, read_history};
 pub use plot::{PLOT_SIZE, Series, line_plot, loglog_plot, pareto_front};
 pub use run_files::RunFiles;
+pub use run_folder::RunFolder;
 pub use vtk::{
     CellBlock, Encoding, FieldValues, PointField, PvdEntry, UnstructuredGrid, read_pvd, read_vtu, write_pvd, write_vtu,
 };
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The name a file is written under before it is renamed into place (see
+/// [`write_atomic`]): hidden, in the same folder (a rename within one file system is atomic),
+/// with the same extension (the plot backends choose the format by it).
+pub fn partial_path(path: &Path) -> PathBuf {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = path.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
+    path.with_file_name(format!(".{stem}.partial{ext}"))
+}
+
+/// Write `path` whole or not at all: the data goes to its [`partial_path`], which is then
+/// renamed over `path`, so that a reader (or a run killed mid-write) never sees half a file.
+pub fn write_atomic(path: &Path, data: impl AsRef<[u8]>) -> Result<(), OutputError> {
+    produce_atomic(path, |tmp| std::fs::write(tmp, data).map_err(|e| OutputError::io(tmp, e)))
+}
+
+/// [`write_atomic`] for a writer that takes a path: `make` writes the partial file, which
+/// is renamed over `path` when it succeeds and removed when it fails.
+pub fn produce_atomic(path: &Path, make: impl FnOnce(&Path) -> Result<(), OutputError>) -> Result<(), OutputError> {
+    let tmp = partial_path(path);
+    if let Err(e) = make(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, path).map_err(|e| OutputError::io(path, e))
+}
 
 /// Why an output could not be written (or read back).
 #[derive(Debug, thiserror::Error)]

@@ -105,15 +105,17 @@ fn render(path: &Path, spec: &Spec<'_>) -> Result<(), OutputError> {
     if spec.series.is_empty() {
         return Err(OutputError::Data(format!("{}: nothing to plot (no series)", path.display())));
     }
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => {
-            draw(BitMapBackend::new(path, PLOT_SIZE).into_drawing_area(), spec).map_err(|e| OutputError::plot(path, e))
-        }
-        Some("svg") => {
-            draw(SVGBackend::new(path, PLOT_SIZE).into_drawing_area(), spec).map_err(|e| OutputError::plot(path, e))
-        }
-        _ => Err(OutputError::Data(format!("{}: plot files must end in .png or .svg", path.display()))),
+    let ext = path.extension().and_then(|e| e.to_str());
+    if !matches!(ext, Some("png" | "svg")) {
+        return Err(OutputError::Data(format!("{}: plot files must end in .png or .svg", path.display())));
     }
+    super::produce_atomic(path, |tmp| {
+        if ext == Some("png") {
+            draw(BitMapBackend::new(tmp, PLOT_SIZE).into_drawing_area(), spec).map_err(|e| OutputError::plot(path, e))
+        } else {
+            draw(SVGBackend::new(tmp, PLOT_SIZE).into_drawing_area(), spec).map_err(|e| OutputError::plot(path, e))
+        }
+    })
 }
 
 /// Range of `values` with a margin, never empty; for log axes a margin factor.

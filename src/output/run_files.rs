@@ -32,6 +32,11 @@ pub struct RunFiles {
 /// default rod's start-up vibration reaches 0.02.)
 pub const LINEAR_RANGE: f64 = 0.05;
 
+/// Elastic displacements of a body's own size mean the solution has diverged (no load a
+/// linear body's answers could be read at moves it that far): the run stops with an error
+/// instead of writing numbers that look like results.
+pub const DIVERGED: f64 = 1.0;
+
 impl RunFiles {
     /// Files into `dir` (which must exist); PNG plots when `plots`.
     pub fn new(dir: &Path, plots: bool) -> Self {
@@ -130,6 +135,16 @@ impl Observer for RunFiles {
                 .map(|(p, x)| (nalgebra::Vector3::from(*p) - (c.r + a * nalgebra::Vector3::from(*x))).norm())
                 .fold(0.0, f64::max);
             self.deformation[k] = self.deformation[k].max(worst / self.sizes[k]);
+            if !(worst <= DIVERGED * self.sizes[k]) {
+                return Err(format!(
+                    "the solution diverged at t = {} s: body `{}`'s elastic displacements reach {:.3e} m, more than its \
+                     size ({:.3e} m); reduce solver.step (or lower solver.rho_inf to damp the unresolved modes more)",
+                    solver.time(),
+                    model.bodies[*b].name,
+                    worst,
+                    self.sizes[k]
+                ));
+            }
             if body.n_t() > 0 {
                 let (lo, hi, _) = body.temperature_range(None, c.p_t);
                 let range = &mut self.temperatures[k];
@@ -193,14 +208,17 @@ impl Observer for RunFiles {
                 "iterations": report.iterations,
                 "jacobian_updates": report.jacobian_updates,
                 "max_iterations_in_step": report.max_iterations_in_step,
+                "split_steps": report.split_steps,
+                "substeps": report.substeps,
+                "smallest_substep_s": report.smallest_substep_s,
             },
             "probes": columns,
-            "warnings": self.warnings(model),
+            "warnings": self.warnings(model).into_iter().chain(report.warnings()).collect::<Vec<_>>(),
             "files": { "history": "history.csv" },
         });
         let path = self.dir.join("summary.json");
-        std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap_or_default())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        super::write_atomic(&path, serde_json::to_string_pretty(&summary).unwrap_or_default())
+            .map_err(|e| format!("cannot write {e}"))?;
         plots
     }
 }

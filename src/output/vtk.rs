@@ -217,7 +217,7 @@ pub fn write_vtu(path: &Path, grid: &UnstructuredGrid, encoding: Encoding) -> Re
     data_array(&mut s, "offsets", 1, Array::I64(offsets), encoding);
     data_array(&mut s, "types", 1, Array::U8(types), encoding);
     s.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
-    std::fs::write(path, s).map_err(|e| OutputError::io(path, e))
+    super::write_atomic(path, s)
 }
 
 /// One frame of a `.pvd` collection: its time and the frame file (relative to the `.pvd`).
@@ -238,7 +238,7 @@ pub fn write_pvd(path: &Path, entries: &[PvdEntry]) -> Result<(), OutputError> {
         let _ = writeln!(s, r#"    <DataSet timestep="{}" part="0" file="{}"/>"#, e.time, escape(&e.file));
     }
     s.push_str("  </Collection>\n</VTKFile>\n");
-    std::fs::write(path, s).map_err(|e| OutputError::io(path, e))
+    super::write_atomic(path, s)
 }
 
 /// Read a `.pvd` collection written by [`write_pvd`].

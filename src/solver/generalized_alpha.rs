@@ -63,6 +63,9 @@ pub enum SolverError {
 }
 
 const HINT_STEP: &str = "reduce the step size h, or check the joint geometry and the initial conditions";
+const HINT_FLOOR: &str = "the step failed even when split down to the solver's smallest substep \
+     (SolverOptions::max_halvings); check the joint geometry, the initial conditions and whether the loads \
+     drive the bodies outside the model's range";
 const HINT_SINGULAR: &str =
     "redundant or degenerate constraints (check the joint axes, e.g. a universal joint at gimbal lock)";
 
@@ -76,6 +79,10 @@ pub struct SolverOptions {
     pub atol_first_order: f64,
     /// Iterations before a step is declared failed.
     pub max_iterations: usize,
+    /// A step whose Newton iteration fails is redone in substeps: halved (h/2, h/4, …) down
+    /// to h/2^max_halvings, growing back by doubling once substeps succeed, so that the
+    /// step still ends on the grid t = k h. 0: no substeps, a failed step is an error.
+    pub max_halvings: u32,
     /// The tangent terms of the iteration matrix; `None`: [`Tangent::Structural`] when some
     /// body has structural coordinates (stiff elastic modes need K_ff), else
     /// [`Tangent::Mass`].
@@ -107,6 +114,7 @@ impl Default for SolverOptions {
             rtol: 1e-9,
             atol_first_order: 1e-9,
             max_iterations: 20,
+            max_halvings: 10,
             tangent: None,
             fallback_to_finite_difference: true,
             reuse_jacobian: true,
@@ -146,6 +154,9 @@ pub struct StepStats {
     /// The step was retried with the finite-difference matrix (see
     /// [`SolverOptions::fallback_to_finite_difference`]).
     pub fell_back: bool,
+    /// Substeps the step was split into after its Newton iteration failed at the full h
+    /// (0: it was not split; see [`SolverOptions::max_halvings`]).
+    pub substeps: usize,
 }
 
 /// Cumulative Newton statistics.
@@ -160,6 +171,11 @@ pub struct NewtonStats {
     /// The first step was redone from the plain starting value a₀ = v̇₀ (see
     /// [`GeneralizedAlpha::step`]).
     pub plain_start: bool,
+    /// Steps split into substeps, the substeps they took in all, and the smallest substep
+    /// (s; 0 when no step was split).
+    pub split_steps: usize,
+    pub substeps: usize,
+    pub smallest_substep: f64,
 }
 
 /// The factorised iteration matrix: by its block structure when every body block is
@@ -263,10 +279,22 @@ struct Iterate {
     max_theta: f64,
 }
 
+/// t_k = k h, as the correctly rounded k/n when h is the reciprocal of an integer n (so
+/// that a step of 1e-4 s gives t = 0.001, not 0.0010000000000000002 as a sum of steps does).
+pub fn grid_time(k: u64, h: f64) -> f64 {
+    let n = (1.0 / h).round();
+    if n >= 1.0 && (n * h - 1.0).abs() < 1e-12 { k as f64 / n } else { k as f64 * h }
+}
+
 /// The generalized-α integrator over a borrowed mechanism.
 pub struct GeneralizedAlpha<'m> {
     mech: &'m Mechanism,
+    /// The step of the current (sub)step; `h_grid` except inside a split step.
     h: f64,
+    /// The fixed step of the grid t_k = k h.
+    h_grid: f64,
+    /// Steps of the grid completed.
+    k: u64,
     rho_inf: f64,
     alpha_m: f64,
     alpha_f: f64,
@@ -287,7 +315,10 @@ pub struct GeneralizedAlpha<'m> {
     eval: Option<Eval>,
     /// The structured factorisation's buffers (used when `factor` is `Block`).
     saddle: BlockSaddle,
-    thermal_lu: Option<LU<f64, Dyn, Dyn>>,
+    /// I − F/κ factorised, by substep level l (h = h_grid / 2^l; built when first needed).
+    thermal_lu: Vec<Option<LU<f64, Dyn, Dyn>>>,
+    /// The current substep level (0 on the grid).
+    level: u32,
     refresh_next: bool,
     /// The plain starting value a₀ = v̇₀, kept until the first step succeeds.
     plain_start: Option<DVector<f64>>,
@@ -338,6 +369,8 @@ impl<'m> GeneralizedAlpha<'m> {
         let mut s = GeneralizedAlpha {
             mech,
             h,
+            h_grid: h,
+            k: 0,
             rho_inf,
             alpha_m,
             alpha_f,
@@ -358,18 +391,51 @@ impl<'m> GeneralizedAlpha<'m> {
                 (0..mech.n_bodies()).map(|b| (mech.vel_range(b), mech.constraint_rows_of(b))).collect(),
                 mech.n_constraints(),
             ),
-            thermal_lu: None,
+            thermal_lu: Vec::new(),
+            level: 0,
             refresh_next: true,
             history: Vec::with_capacity(2),
             stats: NewtonStats::default(),
         };
-        if mech.n_first_order() > 0 {
-            let f = mech.first_order_jacobian();
-            let n = f.nrows();
-            let m = DMatrix::identity(n, n) - f / s.kappa();
-            s.thermal_lu = Some(m.lu());
-        }
+        s.thermal_lu = vec![s.thermal_factor()];
         Ok(s)
+    }
+
+    /// I − F/κ at the current h, factorised (`None` without first-order states).
+    fn thermal_factor(&self) -> Option<LU<f64, Dyn, Dyn>> {
+        (self.mech.n_first_order() > 0).then(|| {
+            let f = self.mech.first_order_jacobian();
+            let n = f.nrows();
+            (DMatrix::identity(n, n) - f / self.kappa()).lu()
+        })
+    }
+
+    /// Switch the (sub)step to h_grid / 2^level. The first-order factorisation of each
+    /// level is kept; the iteration matrix (β' and γ' depend on h) is rebuilt at the next
+    /// iteration, and the predictor's history, spaced by the old step, is dropped.
+    fn set_level(&mut self, level: u32) {
+        if level == self.level {
+            return;
+        }
+        self.level = level;
+        let h = self.h_grid / f64::from(1u32 << level);
+        // a and w are v̇ and ż at t + (α_m − α_f) h to second order (a − v̇ ≈ (α_m − α_f) h v̈):
+        // rescaled to the new step, so that its first step does not start from the old
+        // step's shift (left as it is, that mismatch feeds the stiff modes at every change).
+        let ratio = h / self.h;
+        let now = &mut self.now;
+        now.a = &now.vdot + (&now.a - &now.vdot) * ratio;
+        now.w = &now.zdot + (&now.w - &now.zdot) * ratio;
+        self.h = h;
+        let l = level as usize;
+        if self.thermal_lu.len() <= l {
+            self.thermal_lu.resize_with(l + 1, || None);
+        }
+        if self.thermal_lu[l].is_none() {
+            self.thermal_lu[l] = self.thermal_factor();
+        }
+        self.history.clear();
+        self.refresh_next = true;
     }
 
     /// β' = ∂v̇₁/∂Δq.
@@ -473,7 +539,7 @@ impl<'m> GeneralizedAlpha<'m> {
         self.stats.jacobian_updates += 1;
     }
 
-    /// Advance one step of size h.
+    /// Advance one step of the grid, to t = (k + 1) h.
     ///
     /// The first step starts from the perturbed starting value a₀ = v̇(Δα h) (second-order
     /// accelerations and multipliers from the start). When a body has light, stiff
@@ -482,7 +548,89 @@ impl<'m> GeneralizedAlpha<'m> {
     /// diverges; the first step is then redone once from the plain a₀ = v̇₀
     /// (`NewtonStats::plain_start`), the textbook start, whose accelerations carry an O(h)
     /// transient instead.
+    ///
+    /// A step whose Newton iteration still fails is split: redone in substeps h/2, halving
+    /// again on each failure down to h/2^max_halvings ([`SolverOptions::max_halvings`]) and
+    /// doubling again after each success once the substeps are aligned, so that the step
+    /// ends exactly on the grid and the output grid is the user's. Each change of the
+    /// substep rebuilds the iteration matrix and restarts the predictor.
     pub fn step(&mut self) -> Result<StepStats, SolverError> {
+        let stats = match self.attempt() {
+            Ok(st) => st,
+            Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. })
+                if self.opts.max_halvings > 0 =>
+            {
+                self.split_step()?
+            }
+            Err(e) => return Err(e),
+        };
+        self.k += 1;
+        self.t = grid_time(self.k, self.h_grid);
+        self.p_t = self.mech.thermal_outputs(self.t, &self.now.z);
+        self.stats.steps += 1;
+        Ok(stats)
+    }
+
+    /// The current step redone in substeps (see [`Self::step`]); the state is the last
+    /// committed substep's if it fails.
+    fn split_step(&mut self) -> Result<StepStats, SolverError> {
+        let levels = self.opts.max_halvings.min(30);
+        // Progress through the step in units of the smallest substep h/2^levels.
+        let total: u64 = 1 << levels;
+        let t0 = self.t;
+        let unit = self.h_grid / total as f64;
+        let (mut done, mut level) = (0u64, 1u32);
+        let mut stats = StepStats::default();
+        let result = loop {
+            if done == total {
+                break Ok(());
+            }
+            self.set_level(level);
+            match self.attempt() {
+                Ok(st) => {
+                    let size = total >> level;
+                    done += size;
+                    self.t = t0 + done as f64 * unit;
+                    self.p_t = self.mech.thermal_outputs(self.t, &self.now.z);
+                    stats.iterations += st.iterations;
+                    stats.jacobian_updates += st.jacobian_updates;
+                    stats.correction = st.correction;
+                    stats.fell_back |= st.fell_back;
+                    stats.substeps += 1;
+                    self.stats.smallest_substep = if self.stats.smallest_substep > 0.0 {
+                        self.stats.smallest_substep.min(self.h)
+                    } else {
+                        self.h
+                    };
+                    // Grow back once the progress is a multiple of the doubled substep.
+                    if level > 1 && done % (2 * size) == 0 {
+                        level -= 1;
+                    }
+                }
+                Err(SolverError::NewtonFailure { time, residual, iterations, .. }) if level >= levels => {
+                    break Err(SolverError::NewtonFailure {
+                        time,
+                        step: self.h,
+                        residual,
+                        iterations,
+                        hint: HINT_FLOOR,
+                    });
+                }
+                Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. }) if level < levels => {
+                    level += 1;
+                }
+                Err(e) => break Err(e),
+            }
+        };
+        self.set_level(0);
+        self.stats.split_steps += 1;
+        self.stats.substeps += stats.substeps;
+        result.map(|()| stats)
+    }
+
+    /// One step of size h from the committed state, with the plain-start retry of the
+    /// first step (see [`Self::step`]).
+    fn attempt(&mut self) -> Result<StepStats, SolverError> {
         match self.single_step() {
             Err(SolverError::NewtonFailure { .. } | SolverError::SingularMatrix { .. })
                 if self.plain_start.is_some() =>
@@ -523,11 +671,14 @@ impl<'m> GeneralizedAlpha<'m> {
             self.history.pop();
         }
         self.history.insert(0, (old.vdot, old.lambda));
-        self.t += self.h;
-        self.p_t = mech.thermal_outputs(self.t, &self.now.z);
-        self.stats.steps += 1;
         self.stats.max_iterations_in_step = self.stats.max_iterations_in_step.max(it.iterations);
-        Ok(StepStats { iterations: it.iterations, jacobian_updates: it.updates, correction: it.norm, fell_back })
+        Ok(StepStats {
+            iterations: it.iterations,
+            jacobian_updates: it.updates,
+            correction: it.norm,
+            fell_back,
+            substeps: 0,
+        })
     }
 
     /// The Newton iteration of one step from the predictor, with iteration matrices of
@@ -568,7 +719,7 @@ impl<'m> GeneralizedAlpha<'m> {
         // (Iterating both together would leave the left-out coupling of p_T into the
         // mechanical residual in every mechanical iteration: 3.8 instead of 2 per step on
         // the heated rod.)
-        if let Some(tlu) = &self.thermal_lu {
+        if let Some(Some(tlu)) = self.thermal_lu.get(self.level as usize) {
             let mut rate = DVector::zeros(z1.len());
             let mut converged = false;
             for _ in 0..self.opts.max_iterations {
@@ -703,7 +854,7 @@ impl<'m> GeneralizedAlpha<'m> {
 
     /// Step until `t_end` (within h/2); returns the cumulative statistics.
     pub fn run_to(&mut self, t_end: f64) -> Result<NewtonStats, SolverError> {
-        while self.t < t_end - 0.5 * self.h {
+        while self.t < t_end - 0.5 * self.h_grid {
             self.step()?;
         }
         Ok(self.stats)
@@ -713,9 +864,9 @@ impl<'m> GeneralizedAlpha<'m> {
     pub fn time(&self) -> f64 {
         self.t
     }
-    /// Step size h, s.
+    /// Step size h of the grid, s.
     pub fn step_size(&self) -> f64 {
-        self.h
+        self.h_grid
     }
     /// ρ∞ and the derived (α_m, α_f, γ, β).
     pub fn parameters(&self) -> (f64, f64, f64, f64, f64) {

@@ -163,8 +163,8 @@ pub fn run(args: Args) -> Result<bool, String> {
         "agree": report.agree,
     });
     let path = out.join("check.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&json).unwrap_or_default())
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    thermoflex::output::write_atomic(&path, serde_json::to_string_pretty(&json).unwrap_or_default())
+        .map_err(|e| e.to_string())?;
     println!("  {} -> {}", if report.agree { "AGREE" } else { "DISAGREE" }, path.display());
     Ok(report.agree)
 }

@@ -128,63 +128,34 @@ pub fn reduce_with_bar(scene: &Scene, base: &Path) -> Result<(ReducedBody, Reduc
     result.map_err(|e| e.to_string())
 }
 
-/// Set by the first Ctrl-C (SIGINT); a run checks it after every step and stops cleanly, so
-/// that what it computed is written (a second Ctrl-C kills the process as usual).
-pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// The signal of the first Ctrl-C (SIGINT) or SIGTERM (a batch system's or `kill`'s stop),
+/// 0 before one; a run checks it after every step and stops cleanly, so that what it computed
+/// is written (a second signal kills the process as usual).
+static INTERRUPTED: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
 
-extern "C" fn on_sigint(_: libc::c_int) {
-    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
+extern "C" fn on_stop_signal(signal: libc::c_int) {
+    INTERRUPTED.store(signal, std::sync::atomic::Ordering::SeqCst);
     // SAFETY: restoring the default action is async-signal-safe.
     unsafe {
-        libc::signal(libc::SIGINT, libc::SIG_DFL);
+        libc::signal(signal, libc::SIG_DFL);
     }
 }
 
-/// Catch the first Ctrl-C (see [`INTERRUPTED`]).
+/// Catch the first SIGINT and SIGTERM (see [`interruption`]).
 pub fn catch_interrupt() {
     // SAFETY: the handler only stores an atomic and resets the disposition.
     unsafe {
-        libc::signal(libc::SIGINT, on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t);
-    }
-}
-
-/// An output folder held by one run: `.thermoflex-run.lock` with the process id, created
-/// exclusively and removed when the guard drops. A lock left by a process that no longer
-/// runs (killed) is taken over.
-pub struct FolderLock(PathBuf);
-
-impl FolderLock {
-    pub fn take(dir: &Path) -> Result<FolderLock, String> {
-        let path = dir.join(".thermoflex-run.lock");
-        for _ in 0..2 {
-            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(mut f) => {
-                    use std::io::Write;
-                    let _ = write!(f, "{}", std::process::id());
-                    return Ok(FolderLock(path));
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let pid: Option<i32> = std::fs::read_to_string(&path).ok().and_then(|t| t.trim().parse().ok());
-                    // SAFETY: signal 0 only asks whether the process exists.
-                    let alive = pid.is_some_and(|p| p > 0 && unsafe { libc::kill(p, 0) } == 0);
-                    if alive {
-                        return Err(format!(
-                            "another thermoflex run (process {}) is writing to {}: wait for it, or give another --out",
-                            pid.unwrap_or(0),
-                            dir.display()
-                        ));
-                    }
-                    let _ = std::fs::remove_file(&path);
-                }
-                Err(e) => return Err(format!("cannot lock {}: {e}", dir.display())),
-            }
+        for signal in [libc::SIGINT, libc::SIGTERM] {
+            libc::signal(signal, on_stop_signal as extern "C" fn(libc::c_int) as libc::sighandler_t);
         }
-        Err(format!("cannot lock {}", dir.display()))
     }
 }
 
-impl Drop for FolderLock {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
+/// The stop signal received, as the words a report uses ("Ctrl-C (SIGINT)"), if any.
+pub fn interruption() -> Option<&'static str> {
+    match INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+        0 => None,
+        libc::SIGINT => Some("Ctrl-C (SIGINT)"),
+        _ => Some("SIGTERM"),
     }
 }

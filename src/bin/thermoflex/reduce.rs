@@ -82,8 +82,8 @@ pub fn run(args: Args) -> Result<(), String> {
         "body_file_bytes": bytes,
     });
     let report_path = out.join("report.json");
-    std::fs::write(&report_path, serde_json::to_string_pretty(&json).expect("json"))
-        .map_err(|e| format!("cannot write {}: {e}", report_path.display()))?;
+    thermoflex::output::write_atomic(&report_path, serde_json::to_string_pretty(&json).unwrap_or_default())
+        .map_err(|e| format!("cannot write {e}"))?;
 
     println!("thermoflex reduce: {}", scene.name);
     println!(

@@ -6,7 +6,7 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use thermoflex::model::cache::{BodyCache, Cached};
 use thermoflex::model::{BodyOrigin, Flow, Model, Observer, build_system, general_form, load_bodies, simulate};
-use thermoflex::output::{Projection, RunFiles, TemperatureContours, VtkSeries};
+use thermoflex::output::{Projection, RunFiles, RunFolder, TemperatureContours, VtkSeries};
 use thermoflex::reduction::{ReducedBody, Stage};
 use thermoflex::scene::{Plane, SceneFile, SystemScene};
 use thermoflex::solver::GeneralizedAlpha;
@@ -27,6 +27,10 @@ pub struct Args {
     /// Override the scene's step, s.
     #[arg(long)]
     step: Option<f64>,
+    /// Clear an output folder that holds another run's output (another scene's, or a run that
+    /// did not finish) instead of refusing it.
+    #[arg(long)]
+    overwrite: bool,
     /// Body cache of a general scene's flexible bodies (default: `bodies` in the output
     /// folder, or $THERMOFLEX_CACHE when set).
     #[arg(long)]
@@ -127,7 +131,7 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
         ));
     }
     let out = output_folder(args, &scene.name)?;
-    let _lock = common::FolderLock::take(&out)?;
+    let _folder = RunFolder::claim(&out, &scene.name, args.overwrite)?;
     let model = build_system(&scene, &reduced).map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     let mut files = RunFiles::new(&out, scene.output.plots);
     let mut vtk = VtkSeries::new(&out, scene.output.vtk_frames);
@@ -154,7 +158,7 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
             println!("  {name:<26} {v:>14.6e}");
         }
     }
-    for w in files.warnings(&model) {
+    for w in files.warnings(&model).into_iter().chain(report.warnings()) {
         eprintln!("warning: {w}");
     }
     println!("  wrote {}", out.display());
@@ -186,8 +190,8 @@ impl Observer for Progress {
             self.1 += 10;
             eprintln!("simulate {}: {}% (t = {:.4} s of {} s)", m.name, self.1, s.time(), m.settings.end_time);
         }
-        if common::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
-            return Err(format!("interrupted (Ctrl-C) at t = {:.6} s", s.time()));
+        if let Some(signal) = common::interruption() {
+            return Err(format!("interrupted by {signal} at t = {:.6} s", s.time()));
         }
         Ok(Flow::Continue)
     }
