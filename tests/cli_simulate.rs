@@ -320,7 +320,11 @@ fn a_folder_holding_another_runs_output_is_refused_unless_overwrite() {
     assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
     assert!(out.join("bar.pvd").exists());
     let again = simulate(&[cantilever.to_str().unwrap(), "--end-time", "0.02"], &out);
-    assert!(again.status.success(), "the same scene reruns into its folder: {}", String::from_utf8_lossy(&again.stderr));
+    assert!(
+        again.status.success(),
+        "the same scene reruns into its folder: {}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     let other = simulate(&[four_bar.to_str().unwrap(), "--end-time", "0.02"], &out);
     assert!(!other.status.success());
     let err = String::from_utf8_lossy(&other.stderr);
@@ -336,4 +340,27 @@ fn a_folder_holding_another_runs_output_is_refused_unless_overwrite() {
     assert!(!mixed.status.success());
     assert!(String::from_utf8_lossy(&mixed.stderr).contains("notes.txt"));
     assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+}
+
+/// A run whose body deforms by more than its own size has diverged: it stops with an error
+/// saying so (not a "completed" run with metres of deflection), and keeps its output.
+#[test]
+fn a_diverged_run_stops_and_says_so() {
+    let dir = temp("diverged");
+    std::fs::create_dir_all(&dir).unwrap();
+    let elastic =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/slider_crank_elastic.toml"))
+            .unwrap()
+            .replacen("youngs_modulus = 200e9", "youngs_modulus = 1e3", 1);
+    let scene = dir.join("jelly_rod.toml");
+    std::fs::write(&scene, elastic).unwrap();
+    let out = dir.join("out");
+    let run = simulate(&[scene.to_str().unwrap(), "--end-time", "0.05"], &out);
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("more than its size") && err.contains("body `rod`"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["completed"], false);
+    assert!(out.join("history.csv").exists());
 }

@@ -32,9 +32,9 @@ pub struct RunFiles {
 /// default rod's start-up vibration reaches 0.02.)
 pub const LINEAR_RANGE: f64 = 0.05;
 
-/// Elastic displacements of a body's own size mean the solution has diverged (no load a
-/// linear body's answers could be read at moves it that far): the run stops with an error
-/// instead of writing numbers that look like results.
+/// Elastic displacements of a body's own size mean the solution has diverged or the body is
+/// far outside the linear model (whose answers are not to be read at a fraction of that):
+/// the run stops with an error instead of writing numbers that look like results.
 pub const DIVERGED: f64 = 1.0;
 
 impl RunFiles {
@@ -137,8 +137,10 @@ impl Observer for RunFiles {
             self.deformation[k] = self.deformation[k].max(worst / self.sizes[k]);
             if !(worst <= DIVERGED * self.sizes[k]) {
                 return Err(format!(
-                    "the solution diverged at t = {} s: body `{}`'s elastic displacements reach {:.3e} m, more than its \
-                     size ({:.3e} m); reduce solver.step (or lower solver.rho_inf to damp the unresolved modes more)",
+                    "the run stopped at t = {} s: body `{}`'s elastic displacements reach {:.3e} m, more than its size \
+                     ({:.3e} m): the solution diverged, or the loads take the body far outside a linear body's range; \
+                     reduce solver.step (or lower solver.rho_inf to damp the unresolved modes more), or check the \
+                     material and the loads",
                     solver.time(),
                     model.bodies[*b].name,
                     worst,

@@ -281,6 +281,13 @@ struct Iterate {
 
 /// t_k = k h, as the correctly rounded k/n when h is the reciprocal of an integer n (so
 /// that a step of 1e-4 s gives t = 0.001, not 0.0010000000000000002 as a sum of steps does).
+///
+/// ```
+/// use thermoflex::solver::grid_time;
+/// assert_eq!(grid_time(10, 1e-4), 0.001);
+/// assert_eq!(grid_time(3, 0.1), 0.3);
+/// assert_eq!(grid_time(3, 0.3), 3.0 * 0.3);
+/// ```
 pub fn grid_time(k: u64, h: f64) -> f64 {
     let n = (1.0 / h).round();
     if n >= 1.0 && (n * h - 1.0).abs() < 1e-12 { k as f64 / n } else { k as f64 * h }

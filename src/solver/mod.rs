@@ -10,4 +10,4 @@ pub mod sdirk;
 
 pub use saddle::BlockSaddle;
 
-pub use generalized_alpha::{GeneralizedAlpha, NewtonStats, SolverError, SolverOptions, StepStats, Tangent};
+pub use generalized_alpha::{GeneralizedAlpha, NewtonStats, SolverError, SolverOptions, StepStats, Tangent, grid_time};
