@@ -102,3 +102,30 @@ fn malformed_scene_names_file_and_key() {
     assert!(msg.contains("structural_modez"), "no key in: {msg}");
     assert!(!dir.join("out").join("body.tfbody").exists(), "a body was written for a bad scene");
 }
+
+/// A reduction estimated to need more memory than the limit is refused before any work,
+/// with both figures and the way on; `--force` goes on; a malformed limit is named.
+#[test]
+fn a_reduction_over_the_memory_limit_is_refused_unless_forced() {
+    let out = temp_dir("budget");
+    let reduce = |limit: &str, force: bool| {
+        let mut c = binary();
+        c.args(["reduce"]).arg(repo("scenes/slider_crank_elastic.toml")).arg("--out").arg(&out);
+        if force {
+            c.arg("--force");
+        }
+        c.env("THERMOFLEX_MEMORY_LIMIT", limit).output().expect("runs")
+    };
+    let refused = reduce("50M", false);
+    assert!(!refused.status.success());
+    let err = String::from_utf8_lossy(&refused.stderr);
+    // 1905 nodes at 100 kB each.
+    assert!(err.contains("1905 nodes") && err.contains("0.19 GB") && err.contains("0.05 GB"), "{err}");
+    assert!(err.contains("--force"), "{err}");
+    assert!(!out.join("body.tfbody").exists());
+    let forced = reduce("50M", true);
+    assert!(forced.status.success(), "{}", String::from_utf8_lossy(&forced.stderr));
+    assert!(out.join("body.tfbody").exists());
+    let bad = reduce("lots", false);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("THERMOFLEX_MEMORY_LIMIT = `lots`"));
+}

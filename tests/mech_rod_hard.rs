@@ -752,7 +752,7 @@ fn default_elastic_and_heated_scenes_at_twenty_times_their_step() {
         let (report, coarse, fine) = twenty_times_the_step(name);
         assert_eq!(report.steps, 100);
         // What 2e-3 s resolves: the slider (a rigid-body motion, 74 mm of travel) to
-        // 2.7e-6 m measured; the temperatures (time scales of seconds) to 1.2e-3 K of T_mean.
+        // 8.2e-6 m measured; the temperatures (time scales of seconds) to 2.5e-3 K of T_mean.
         // The rod's bending vibration (the start-up transient at its first mode, a few ms of
         // period) is not resolved at this step and is not compared.
         let slider = max_difference(&coarse, &fine, "slider_position");
@@ -793,5 +793,7 @@ fn resonance_at_twenty_steps_per_revolution_at_the_scene_settings() {
     let rel = coarse.iter().zip(&fine).map(|(c, f)| (c - f).abs() / f).fold(0.0, f64::max);
     eprintln!("largest relative difference 20 vs 100 steps per revolution: {rel:.2e}");
     assert!(coarse[4] > 2.5 * coarse[0], "no build-up: {coarse:?}");
-    assert!(rel < 0.5, "{coarse:?} vs {fine:?}");
+    // 20 steps per period of the resonant mode: generalized-α's period error, (ω h)²/12 ≈ 0.8 %,
+    // detunes the resonance; measured 6.0e-2 on the envelope (100 vs 200: 2.6e-3).
+    assert!(rel < 0.1, "{coarse:?} vs {fine:?}");
 }

@@ -126,6 +126,7 @@ pub fn reduce_with_progress(
 
     progress(Stage::Mesh, None);
     let mut mesh = fe::build_mesh(&body.mesh, base_dir)?;
+    super::budget::check(mesh.nodes.len()).map_err(|message| ReductionError::Setup { key: "mesh".into(), message })?;
     // Face selections are in mesh coordinates: resolve them before moving to the body frame.
     let mut interfaces = Vec::new();
     for (k, spec) in body.interfaces.iter().enumerate() {

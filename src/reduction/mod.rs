@@ -1,6 +1,7 @@
 //! The thermomechanical Craig-Bampton reduction (seed eqs. 1–2; docs/theory.md, "Reduction") and the
 //! reduced body it produces.
 //!
+//! * [`budget`] — the memory a reduction will need, checked before it starts,
 //! * [`eigen`] — the project's shift-invert block Lanczos eigensolver on a sparse Cholesky,
 //! * [`invariants`] — the inertia invariants the FFRF body needs,
 //! * [`file`] — the versioned, checked reduced-body file,
@@ -8,6 +9,7 @@
 //!
 //! The online stages (body, mechanism, FMI) read only [`ReducedBody`].
 
+pub mod budget;
 mod craig_bampton;
 pub mod eigen;
 pub mod file;

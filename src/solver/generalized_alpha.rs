@@ -426,13 +426,13 @@ impl<'m> GeneralizedAlpha<'m> {
         }
         self.level = level;
         let h = self.h_grid / f64::from(1u32 << level);
-        // a and w are v̇ and ż at t + (α_m − α_f) h to second order (a − v̇ ≈ (α_m − α_f) h v̈):
-        // rescaled to the new step, so that its first step does not start from the old
-        // step's shift (left as it is, that mismatch feeds the stiff modes at every change).
-        let ratio = h / self.h;
-        let now = &mut self.now;
-        now.a = &now.vdot + (&now.a - &now.vdot) * ratio;
-        now.w = &now.zdot + (&now.w - &now.zdot) * ratio;
+        // Each change of step restarts the recurrence from a = v̇ and w = ż, the plain start of
+        // t = 0 (an O(h) error in a that the scheme damps out). a carries the old step's shift
+        // (a − v̇ ≈ (α_m − α_f) h v̈ for a smooth solution, nothing smooth in the unresolved stiff
+        // modes): kept as it is, or rescaled to the new step, it diverged in more of the stiff
+        // cases of docs/decisions.md ("Split steps") than the restart.
+        self.now.a.copy_from(&self.now.vdot);
+        self.now.w.copy_from(&self.now.zdot);
         self.h = h;
         let l = level as usize;
         if self.thermal_lu.len() <= l {

@@ -29,6 +29,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Go on past the size checks: a reduction estimated to need more memory than the machine
+    /// has available (or THERMOFLEX_MEMORY_LIMIT), a run of more than 1e9 steps.
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand)]
@@ -47,9 +51,10 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    thermoflex::reduction::budget::allow_over_budget(cli.force);
     let result = match cli.command {
         Command::Reduce(args) => reduce::run(args),
-        Command::Simulate(args) => simulate::run(args),
+        Command::Simulate(args) => simulate::run(args, cli.force),
         Command::Fmu(args) => fmu::run(args),
         Command::Check(args) => match check::run(args) {
             Ok(true) => Ok(()),

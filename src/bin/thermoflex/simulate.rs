@@ -37,10 +37,10 @@ pub struct Args {
     cache: Option<PathBuf>,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args, force: bool) -> Result<(), String> {
     if let Some(path) = &args.scene {
         if let (SceneFile::System(s), base) = thermoflex::scene::load_any(path).map_err(|e| e.to_string())? {
-            return run_system(&args, s, &base);
+            return run_system(&args, s, &base, force);
         }
     }
     // A format-1 scene: its body reduced (or the given file), the shorthand expanded into the
@@ -58,7 +58,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ));
     };
     rod.name = "rod".into();
-    run_model(&args, general, vec![rod])
+    run_model(&args, general, vec![rod], force)
 }
 
 /// The most steps a run may take (about 3 h at 10 µs per step): beyond it a step or end
@@ -66,7 +66,7 @@ pub fn run(args: Args) -> Result<(), String> {
 const MAX_STEPS: f64 = 1e9;
 
 /// A general (format 2) scene: the library's run with its files and a progress bar.
-fn run_system(args: &Args, mut scene: SystemScene, base: &Path) -> Result<(), String> {
+fn run_system(args: &Args, mut scene: SystemScene, base: &Path, force: bool) -> Result<(), String> {
     if args.body.is_some() {
         return Err(
             "--body: a general scene names each flexible body's file in its section (`body_file`); --body is for a \
@@ -102,12 +102,12 @@ fn run_system(args: &Args, mut scene: SystemScene, base: &Path) -> Result<(), St
         };
         println!("  body {:<12} p_f {:>3}, p_T {:>3}: {how}", rb.name, rb.n_f, rb.n_t);
     }
-    run_model(args, scene, loaded.into_iter().map(|(rb, _)| rb).collect())
+    run_model(args, scene, loaded.into_iter().map(|(rb, _)| rb).collect(), force)
 }
 
 /// Run a general scene with its reduced bodies: the history, the probe plots, the VTK series
 /// and temperature contours of the flexible bodies, the summary, and a progress bar.
-fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> Result<(), String> {
+fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>, force: bool) -> Result<(), String> {
     for (option, value) in [("--end-time", args.end_time), ("--step", args.step)] {
         if let Some(v) = value {
             if !(v > 0.0 && v.is_finite()) {
@@ -122,11 +122,11 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>) -> 
         scene.solver.step = h;
     }
     let steps = scene.solver.end_time / scene.solver.step;
-    if steps > MAX_STEPS {
+    if steps > MAX_STEPS && !force {
         let what = if args.step.is_some() || args.end_time.is_some() { "--step / --end-time" } else { "solver.step" };
         return Err(format!(
             "{what}: {} s to an end time of {} s is {steps:.2e} steps, more than {MAX_STEPS:.0e} (hours of computing): \
-             raise the step or shorten the run",
+             raise the step or shorten the run (or --force)",
             scene.solver.step, scene.solver.end_time
         ));
     }
