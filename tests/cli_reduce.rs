@@ -32,8 +32,13 @@ fn default_rod_report_and_body_file() {
         .output()
         .expect("run thermoflex");
     assert!(run.status.success(), "reduce failed: {}", String::from_utf8_lossy(&run.stderr));
-    // stderr is not a terminal here: no progress bar may be drawn into it.
-    assert!(run.stderr.is_empty(), "unexpected stderr: {}", String::from_utf8_lossy(&run.stderr));
+    // stderr is not a terminal here: no progress bar is drawn into it, but each stage is a
+    // line, so that a long reduction in a log is not silent.
+    let err = String::from_utf8_lossy(&run.stderr);
+    let lines: Vec<&str> = err.lines().collect();
+    assert!(lines.first().is_some_and(|l| l.starts_with("reduce [1/7] mesh")), "{err}");
+    assert!(lines.iter().all(|l| l.starts_with("reduce [")), "only stage lines: {err}");
+    assert!(!err.contains('\r') && !err.contains('\u{1b}'), "no bar drawn: {err:?}");
 
     let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
     let report: serde_json::Value = serde_json::from_str(&text).expect("report.json is JSON");

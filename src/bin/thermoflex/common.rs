@@ -75,6 +75,8 @@ pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
 pub struct StageBar {
     bar: ProgressBar,
     stages: usize,
+    what: String,
+    started: std::time::Instant,
 }
 
 impl StageBar {
@@ -85,11 +87,17 @@ impl StageBar {
                 .expect("valid template")
                 .progress_chars("=> "),
         );
-        StageBar { bar, stages }
+        StageBar { bar, stages, what: what.to_string(), started: std::time::Instant::now() }
     }
 
-    /// Stage `index` (0-based) named `label` has started; its fraction is unknown.
+    /// Stage `index` (0-based) named `label` has started; its fraction is unknown. Without a
+    /// terminal (a log, a batch job) the stage is a line on stderr, so a long reduction is
+    /// never silent.
     pub fn stage(&self, index: usize, label: &str) {
+        if self.bar.is_hidden() {
+            let t = self.started.elapsed().as_secs_f64();
+            eprintln!("{} [{}/{}] {label} (at {t:.1} s)", self.what, index + 1, self.stages);
+        }
         self.bar.set_message(format!("[{}/{}] {label}", index + 1, self.stages));
         self.bar.set_length(1);
         self.bar.set_position(0);
