@@ -364,3 +364,71 @@ fn a_diverged_run_stops_and_says_so() {
     assert_eq!(summary["completed"], false);
     assert!(out.join("history.csv").exists());
 }
+
+/// `--set KEY=VALUE` runs the scene with the key changed: the same history, value for value,
+/// as a copy of the file with the key edited; a bad value or path is named with the option.
+#[test]
+fn set_overrides_a_scene_key_like_editing_the_file() {
+    let dir = temp("set");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/four_bar_rigid.toml");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    assert!(text.contains("speed = 10.0"), "the scene's driver speed");
+    let edited = dir.join("four_bar_rigid.toml");
+    std::fs::write(&edited, text.replacen("speed = 10.0", "speed = 14.5", 1)).unwrap();
+    let a = simulate(&[edited.to_str().unwrap(), "--end-time", "0.1"], &dir.join("edited"));
+    let b =
+        simulate(&[scene.to_str().unwrap(), "--end-time", "0.1", "--set", "drivers[0].speed=14.5"], &dir.join("set"));
+    assert!(a.status.success() && b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    let (ha, hb) =
+        (read_history(&dir.join("edited/history.csv")).unwrap(), read_history(&dir.join("set/history.csv")).unwrap());
+    assert_eq!(ha, hb);
+    let unchanged = simulate(&[scene.to_str().unwrap(), "--end-time", "0.1"], &dir.join("plain"));
+    assert!(unchanged.status.success());
+    assert_ne!(read_history(&dir.join("plain/history.csv")).unwrap(), ha, "the key did change the run");
+    let bad = simulate(&[scene.to_str().unwrap(), "--set", "drivers[0].speed=fast"], &dir.join("bad"));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        !bad.status.success() && err.contains("--set drivers[0].speed=fast") && err.contains("drivers[0].speed"),
+        "{err}"
+    );
+    let missing = simulate(&[scene.to_str().unwrap(), "--set", "drivers[7].speed=1"], &dir.join("bad"));
+    let err = String::from_utf8_lossy(&missing.stderr);
+    assert!(!missing.status.success() && err.contains("there is no [7]"), "{err}");
+}
+
+/// Output piped into a reader that has gone (`| head`) ends the run quietly, not in a panic.
+#[test]
+fn a_closed_stdout_pipe_is_not_a_panic() {
+    let out = temp("pipe");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/four_bar_rigid.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_thermoflex"))
+        .args(["simulate", scene.to_str().unwrap(), "--end-time", "0.05", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// `--bodies-only` prepares the flexible bodies in the cache and runs nothing; a one-body
+/// scene given a cache loads its rod from it on the next run.
+#[test]
+fn bodies_only_fills_the_cache_that_the_next_run_loads() {
+    let dir = temp("bodies-only");
+    let cache = dir.join("cache");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/slider_crank_elastic.toml");
+    let cache_arg = cache.to_str().unwrap();
+    let prep = simulate(&[scene.to_str().unwrap(), "--cache", cache_arg, "--bodies-only"], &dir.join("out"));
+    assert!(prep.status.success(), "{}", String::from_utf8_lossy(&prep.stderr));
+    assert!(String::from_utf8_lossy(&prep.stdout).contains("reduced in"));
+    assert!(!dir.join("out").join("history.csv").exists(), "nothing was run");
+    let run = simulate(&[scene.to_str().unwrap(), "--cache", cache_arg, "--end-time", "0.002"], &dir.join("out"));
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("unchanged, loaded"));
+    assert!(dir.join("out").join("history.csv").exists());
+}

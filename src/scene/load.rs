@@ -55,8 +55,27 @@ pub fn load_with_dir(path: &Path) -> Result<(Scene, PathBuf), SceneError> {
     Ok((scene, dir))
 }
 
+/// A format-1 scene's Gmsh mesh must exist (`text` and `origin` place the error).
+pub(super) fn check_mesh_files(scene: &SceneFile, text: &str, origin: &str, dir: &Path) -> Result<(), SceneError> {
+    if let SceneFile::Single(s) = scene {
+        if let Some(mesh) = s.body.mesh.gmsh_path(dir) {
+            if !mesh.is_file() {
+                return Err(invalid_at(
+                    text,
+                    origin,
+                    &[Issue {
+                        key: "body.mesh.path".into(),
+                        message: format!("expected an existing Gmsh .msh file, but {} does not exist", mesh.display()),
+                    }],
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The directory a scene file's relative paths are resolved against.
-fn scene_dir(path: &Path) -> PathBuf {
+pub(super) fn scene_dir(path: &Path) -> PathBuf {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

@@ -14,6 +14,7 @@ pub use crate::reduction::{FrameSpec, InterfaceSpec, ReductionSettings};
 
 mod effects;
 mod load;
+mod overrides;
 mod system;
 mod validate;
 
@@ -22,6 +23,7 @@ pub use load::{
     DEFAULT_SCENE, SceneError, SceneFile, any_from_toml_str, default_scene, from_toml_str, load, load_any,
     load_with_dir, system_from_toml_str, to_toml_string, validate, validate_system,
 };
+pub use overrides::{Override, load_with_overrides};
 pub use system::{
     AxisRef, BodyItem, BodyKindName, Component, DriverItem, DriverKindName, ForceItem, ForceKindName, GroundSpec,
     JointItem, JointKindName, LoadAxes, MarkerItem, Orientation, ProbeItem, ProbeKindName, SYSTEM_FORMAT, SystemScene,

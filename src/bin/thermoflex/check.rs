@@ -46,7 +46,7 @@ fn general_scene(args: &Args, out: &Path) -> Result<(SystemScene, Vec<ReducedBod
             return Ok((s, loaded.into_iter().map(|(rb, _)| rb).collect()));
         }
     }
-    let (scene, base) = common::read_scene(args.scene.as_deref())?;
+    let (scene, base) = common::read_scene(args.scene.as_deref(), &[])?;
     let (mut rod, _) = common::reduce_with_bar(&scene, &base)?;
     let general = general_form(&scene, &rod)
         .map_err(|e| e.to_string())?

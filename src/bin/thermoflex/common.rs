@@ -4,18 +4,17 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use thermoflex::reduction::{self, ReducedBody, ReductionReport, Stage};
-use thermoflex::scene::{self, Scene};
+use thermoflex::scene::{self, Override, Scene, SceneFile};
 
-/// The scene named on the command line, or the built-in default; with the directory that
-/// relative paths in it are resolved against.
-pub fn read_scene(path: Option<&Path>) -> Result<(Scene, PathBuf), String> {
-    match path {
-        Some(p) => {
-            let scene = scene::load(p).map_err(|e| e.to_string())?;
-            let dir = p.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
-            Ok((scene, dir))
-        }
-        None => Ok((scene::default_scene(), PathBuf::from("."))),
+/// The scene named on the command line, or the built-in default, with the `--set`
+/// overrides; with the directory that relative paths in it are resolved against.
+pub fn read_scene(path: Option<&Path>, overrides: &[Override]) -> Result<(Scene, PathBuf), String> {
+    match scene::load_with_overrides(path, overrides).map_err(|e| e.to_string())? {
+        (SceneFile::Single(s), dir) => Ok((s, dir)),
+        (SceneFile::System(s), _) => Err(format!(
+            "scene `{}` is a general scene (format = 2); this command takes a one-body scene (format 1)",
+            s.name
+        )),
     }
 }
 
@@ -25,11 +24,15 @@ pub fn read_scene(path: Option<&Path>) -> Result<(Scene, PathBuf), String> {
 pub fn scene_and_body(
     scene: Option<&Path>,
     body: Option<&Path>,
+    overrides: &[Override],
 ) -> Result<(Scene, PathBuf, Option<ReducedBody>), String> {
     let Some(body_path) = body else {
-        let (s, dir) = read_scene(scene)?;
+        let (s, dir) = read_scene(scene, overrides)?;
         return Ok((s, dir, None));
     };
+    if scene.is_none() && !overrides.is_empty() {
+        return Err("--set with --body: give the scene the overrides apply to".into());
+    }
     let rb = reduction::file::load(body_path).map_err(|e| e.to_string())?;
     let (s, dir) = match (scene, &rb.source) {
         (None, Some(src)) => {
@@ -39,7 +42,7 @@ pub fn scene_and_body(
                 .map_err(|e| format!("--body {}: the recorded scene: {e}", body_path.display()))?;
             (recorded, PathBuf::from("."))
         }
-        _ => read_scene(scene)?,
+        _ => read_scene(scene, overrides)?,
     };
     thermoflex::model::source::check_matches(&rb, &s).map_err(|e| {
         format!(

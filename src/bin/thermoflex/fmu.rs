@@ -27,6 +27,9 @@ pub struct Args {
     /// FMI version of the FMU: 2 (FMI 2.0) or 3 (FMI 3.0).
     #[arg(long, default_value = "2", value_parser = parse_version)]
     fmi_version: fmi::FmiVersion,
+    /// Set a scene key, e.g. `--set body.material.conductivity=30` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<thermoflex::scene::Override>,
 }
 
 fn parse_version(s: &str) -> Result<fmi::FmiVersion, String> {
@@ -38,7 +41,7 @@ fn parse_version(s: &str) -> Result<fmi::FmiVersion, String> {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref())?;
+    let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref(), &args.set)?;
     let body = match body {
         Some(rb) => rb,
         None => common::reduce_with_bar(&scene, &base)?.0,

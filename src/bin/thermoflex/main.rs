@@ -50,6 +50,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Output piped into a reader that stops early (`| head`) ends the process quietly, as
+    // for any Unix tool, instead of a panic in the next print (Rust ignores SIGPIPE).
+    // SAFETY: restoring the default disposition before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     thermoflex::reduction::budget::allow_over_budget(cli.force);
     let result = match cli.command {

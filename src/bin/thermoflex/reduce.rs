@@ -13,10 +13,14 @@ pub struct Args {
     /// Output folder (default: out/<scene name>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Set a scene key, e.g. `--set solver.step=1e-3` or `--set bodies[1].mesh.length=0.2`
+    /// (repeatable; docs/scenes.md, "Keys set from the command line").
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<thermoflex::scene::Override>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let (scene, base) = common::read_scene(args.scene.as_deref())?;
+    let (scene, base) = common::read_scene(args.scene.as_deref(), &args.set)?;
     let out = common::out_dir(args.out.as_deref(), &scene)?;
     let (body, report) = common::reduce_with_bar(&scene, &base)?;
     let body_path = out.join("body.tfbody");

@@ -18,6 +18,10 @@ pub struct Args {
     /// Output folder (default: out/<scene name>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Set a scene key, e.g. `--set solver.step=1e-3` or `--set bodies[1].mesh.length=0.2`
+    /// (repeatable; docs/scenes.md, "Keys set from the command line").
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<thermoflex::scene::Override>,
     /// Use this reduced-body file instead of reducing the scene.
     #[arg(long)]
     body: Option<PathBuf>,
@@ -31,25 +35,67 @@ pub struct Args {
     /// did not finish) instead of refusing it.
     #[arg(long)]
     overwrite: bool,
-    /// Body cache of a general scene's flexible bodies (default: `bodies` in the output
-    /// folder, or $THERMOFLEX_CACHE when set).
+    /// Body cache of the flexible bodies (default: `bodies` in the output folder, or
+    /// $THERMOFLEX_CACHE when set; a one-body scene uses a cache only when one is given).
     #[arg(long)]
     cache: Option<PathBuf>,
+    /// Reduce (or find) the flexible bodies in the body cache and stop, without running: a
+    /// parameter sweep prepares each distinct body once this way. Prints one line per body.
+    #[arg(long)]
+    bodies_only: bool,
+}
+
+/// The body cache given (`--cache`, then $THERMOFLEX_CACHE).
+fn given_cache(args: &Args) -> Option<PathBuf> {
+    args.cache.clone().or_else(|| std::env::var_os("THERMOFLEX_CACHE").map(PathBuf::from))
+}
+
+/// One line per prepared body: its name, coordinates and where it came from.
+fn print_body(name: &str, rb: &ReducedBody, origin: &BodyOrigin) {
+    let how = match origin {
+        BodyOrigin::File(p) => format!("loaded {}", p.display()),
+        BodyOrigin::Cache(Cached::Loaded(p)) => format!("unchanged, loaded {}", p.display()),
+        BodyOrigin::Cache(Cached::Reduced(p, r)) => {
+            format!("reduced in {:.2} s ({} nodes), stored {}", r.total_seconds, r.nodes, p.display())
+        }
+    };
+    println!("  body {name:<12} p_f {:>3}, p_T {:>3}: {how}", rb.n_f, rb.n_t);
 }
 
 pub fn run(args: Args, force: bool) -> Result<(), String> {
     if let Some(path) = &args.scene {
-        if let (SceneFile::System(s), base) = thermoflex::scene::load_any(path).map_err(|e| e.to_string())? {
+        if let (SceneFile::System(s), base) =
+            thermoflex::scene::load_with_overrides(Some(path), &args.set).map_err(|e| e.to_string())?
+        {
             return run_system(&args, s, &base, force);
         }
     }
     // A format-1 scene: its body reduced (or the given file), the shorthand expanded into the
     // general form, and run like any general scene.
-    let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref())?;
-    let mut rod = match body {
-        Some(rb) => rb,
-        None => common::reduce_with_bar(&scene, &base)?.0,
+    let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref(), &args.set)?;
+    let mut rod = match (body, given_cache(&args)) {
+        (Some(rb), _) => rb,
+        (None, Some(dir)) => {
+            let bar = common::StageBar::new(Stage::ALL.len(), "reduce");
+            let got = BodyCache::new(dir).get_or_reduce(&scene, &base, &mut |stage, detail| {
+                let index = Stage::ALL.iter().position(|s| *s == stage).unwrap_or(0);
+                match detail {
+                    None => bar.stage(index, stage.label()),
+                    Some(p) => {
+                        bar.fraction(index, stage.label(), p.converged as u64, p.requested as u64, "(pairs converged)")
+                    }
+                }
+            });
+            bar.finish();
+            let (rb, how) = got.map_err(|e| format!("scene `{}`: {e}", scene.name))?;
+            print_body("rod", &rb, &BodyOrigin::Cache(how));
+            rb
+        }
+        (None, None) => common::reduce_with_bar(&scene, &base)?.0,
     };
+    if args.bodies_only {
+        return Ok(());
+    }
     let Some(general) = general_form(&scene, &rod).map_err(|e| e.to_string())? else {
         return Err(format!(
             "scene `{}` has no mechanism; `simulate` needs one (use the FMU for a free body, or write it as a general \
@@ -74,12 +120,10 @@ fn run_system(args: &Args, mut scene: SystemScene, base: &Path, force: bool) -> 
                 .into(),
         );
     }
-    let out = output_folder(args, &scene.name)?;
-    let cache_dir = args
-        .cache
-        .clone()
-        .or_else(|| std::env::var_os("THERMOFLEX_CACHE").map(PathBuf::from))
-        .unwrap_or_else(|| out.join("bodies"));
+    let cache_dir = match given_cache(args) {
+        Some(dir) => dir,
+        None => output_folder(args, &scene.name)?.join("bodies"),
+    };
     let cache = BodyCache::new(cache_dir);
     let bar = common::StageBar::new(Stage::ALL.len(), "reduce");
     let loaded = load_bodies(&mut scene, base, &cache, &mut |_, name, stage, detail| {
@@ -93,14 +137,10 @@ fn run_system(args: &Args, mut scene: SystemScene, base: &Path, force: bool) -> 
     bar.finish();
     let loaded = loaded.map_err(|e| format!("scene `{}`: {e}", scene.name))?;
     for (rb, origin) in &loaded {
-        let how = match origin {
-            BodyOrigin::File(p) => format!("loaded {}", p.display()),
-            BodyOrigin::Cache(Cached::Loaded(p)) => format!("unchanged, loaded {}", p.display()),
-            BodyOrigin::Cache(Cached::Reduced(p, r)) => {
-                format!("reduced in {:.2} s ({} nodes), stored {}", r.total_seconds, r.nodes, p.display())
-            }
-        };
-        println!("  body {:<12} p_f {:>3}, p_T {:>3}: {how}", rb.name, rb.n_f, rb.n_t);
+        print_body(&rb.name, rb, origin);
+    }
+    if args.bodies_only {
+        return Ok(());
     }
     run_model(args, scene, loaded.into_iter().map(|(rb, _)| rb).collect(), force)
 }

@@ -40,7 +40,7 @@ pub struct Args {
 const JOINT_STIFFNESS: f64 = 1e8;
 
 pub fn run(args: Args) -> Result<(), String> {
-    let (mut scene, base) = common::read_scene(args.scene.as_deref())?;
+    let (mut scene, base) = common::read_scene(args.scene.as_deref(), &[])?;
     if let Some(t) = args.end_time {
         if !(t.is_finite() && t > 0.0) {
             return Err(format!("--end-time must be a positive number of seconds, not {t}"));
