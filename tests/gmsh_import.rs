@@ -229,3 +229,27 @@ fn a_bad_element_is_named_by_its_file_tag_and_line() {
     let _ = std::fs::remove_dir_all(&dir);
     assert!(msg.contains(&format!("element {tag} (")) && msg.contains(&format!("line {})", first + 1)), "{msg}");
 }
+
+/// Entity and physical tags are whole numbers within Gmsh's range: a physical tag of -inf
+/// became i64::MIN, whose sign could not be dropped (a panic; found by tests/input_fuzz.rs).
+#[test]
+fn entity_tags_must_be_whole_numbers() {
+    let text = read_text("box_bar_hex20.msh");
+    let surface = "\n1 -1e-07 -0.0100001 -0.0100001 1e-07 0.0100001 0.0100001 1 1 4 -1 4 3 -2 \n";
+    let cases: [(&str, &str, &str); 3] = [
+        (surface, &surface.replace(" 1 1 4 ", " 1 -inf 4 "), "entity 1: physical tag -inf is not a whole number"),
+        (
+            surface,
+            &surface.replace(" 1 1 4 ", " 1 1e30 4 "),
+            "entity 1: physical tag 1000000000000000000000000000000 is not a whole number",
+        ),
+        ("\n1 0 -0.01 0.01 0 \n", "\n1.5 0 -0.01 0.01 0 \n", "entity tag 1.5: expected a whole number"),
+    ];
+    for (from, to, expected) in cases {
+        assert!(text.contains(from), "the file has `{}`", from.trim());
+        let bad = text.replacen(from, to, 1);
+        let msg = import_error(&bad);
+        let line = line_of(&bad, to.trim());
+        assert!(msg.contains(&format!("line {line}: {expected}")), "`{}`: {msg}", to.trim());
+    }
+}

@@ -141,7 +141,7 @@ impl<'a> Reader<'a> {
         if n < 0 {
             return Err(self.err(ln, format!("{what}: expected a count >= 0, found {n}")));
         }
-        let n = n as usize;
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
         if n.saturating_mul(per_item) > left {
             return Err(self.err(
                 ln,
@@ -237,7 +237,8 @@ impl<'a> Reader<'a> {
                 // Points: tag x y z nPhys phys…; others: tag 6×bbox nPhys phys… nBound bound….
                 let skip = if dim == 0 { 4 } else { 7 };
                 let (ln, v) = self.numbers::<f64>("Entities", start, skip + 1)?;
-                let tag = v[0] as i64;
+                let tag = int_tag(v[0])
+                    .ok_or_else(|| self.err(ln, format!("entity tag {}: expected a whole number", v[0])))?;
                 let room = v.len() - skip - 1;
                 let np = v[skip];
                 if !(np >= 0.0 && np.fract() == 0.0 && np <= room as f64) {
@@ -247,7 +248,14 @@ impl<'a> Reader<'a> {
                     ));
                 }
                 let np = np as usize;
-                let phys: Vec<i64> = v[skip + 1..skip + 1 + np].iter().map(|&t| t as i64).collect();
+                let phys = v[skip + 1..skip + 1 + np]
+                    .iter()
+                    .map(|&t| {
+                        int_tag(t).ok_or_else(|| {
+                            self.err(ln, format!("entity {tag}: physical tag {t} is not a whole number"))
+                        })
+                    })
+                    .collect::<Result<Vec<i64>, _>>()?;
                 f.entities.insert((dim as i64, tag), (phys, ln));
             }
         }
@@ -314,6 +322,12 @@ impl<'a> Reader<'a> {
         }
         self.end("Elements", start)
     }
+}
+
+/// A tag the file writes as a number among coordinates: a whole number within Gmsh's
+/// (C `int`) range, so that its sign can be dropped (`abs`) and it can be compared exactly.
+fn int_tag(x: f64) -> Option<i64> {
+    (x.fract() == 0.0 && x.abs() <= i32::MAX as f64).then_some(x as i64)
 }
 
 fn parse_numbers<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
