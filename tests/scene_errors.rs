@@ -272,3 +272,21 @@ fn meshes_too_large_to_build_are_refused_before_building() {
     assert!(e.contains("more than 2e6"), "{e}");
     assert!(t0.elapsed().as_secs_f64() < 1.0, "refused at once");
 }
+
+/// Counts and times at the edge of their types (found by tests/input_fuzz.rs) are refused
+/// at their key, or harmless: never a panic.
+#[test]
+fn hostile_counts_and_times_are_refused_or_harmless() {
+    let t0 = std::time::Instant::now();
+    // 2 × section_divisions overflowed (a panic) in the graded mesh's element size.
+    let e = error_of("section_divisions = 2", "section_divisions = 18446744073709551615");
+    check(&e, "body.mesh.section_divisions", &["more than 2e6", "fewer divisions"]);
+    // A denormal end time made τ_in / 50 zero, and the count of time scales overflowed (a
+    // panic) when the scene was reduced.
+    let text =
+        DEFAULT_SCENE.replacen("end_time = 0.2", "end_time = 5e-324", 1).replacen("step = 1e-4", "step = 5e-324", 1);
+    let scene = from_toml_str(&text, "case.toml").expect("a positive end time and step are valid");
+    let (scales, why) = scene.thermal_time_scales();
+    assert!(scales.is_empty() && why.contains("too short"), "{scales:?}: {why}");
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "refused at once");
+}

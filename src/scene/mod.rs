@@ -102,7 +102,11 @@ impl Scene {
             return (Vec::new(), "none: the run's end time is not positive".into());
         }
         let (lo, hi) = (tau_in / 50.0, 2.5 * t_end);
-        let n = ((3.0 * (hi / lo).log10()).round() as usize + 1).clamp(2, 12);
+        if !(lo.is_normal() && hi.is_finite()) {
+            return (Vec::new(), format!("none: the run's end time {t_end} s is too short or too long to scale"));
+        }
+        // Clamped in floating point, before the cast: hi / lo may still be huge.
+        let n = ((3.0 * (hi / lo).log10()).round().clamp(1.0, 11.0) as usize + 1).max(2);
         let scales = (0..n).map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64)).collect();
         let why = format!(
             "inferred: {n} scales from τ_in / 50 to 2.5 t_end, with τ_in = {tau_in} s ({source}) and t_end = {t_end} s"
@@ -124,7 +128,8 @@ impl BodySpec {
         let mut mesh = self.mesh.clone();
         let (length, element_size, refine) = match &mut mesh {
             MeshSource::RoundBar { length, radius, section_divisions, refine, .. } => {
-                (*length, *radius / (2 * (*section_divisions).max(1)) as f64, refine)
+                // In floating point: a hostile division count must not overflow.
+                (*length, *radius / (2.0 * (*section_divisions).max(1) as f64), refine)
             }
             MeshSource::BoxBar { length, width, height, divisions, refine, .. } => {
                 (*length, (*width / divisions[1].max(1) as f64).min(*height / divisions[2].max(1) as f64), refine)

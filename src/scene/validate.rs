@@ -175,7 +175,10 @@ impl Checker {
             MeshSource::RoundBar { length, axial_divisions, section_divisions, refine, .. } => {
                 let n = *section_divisions as f64;
                 let layers = graded(*length, *axial_divisions, refine);
-                (estimate((12.0 * n * n + 8.0 * n + 1.0) * (layers as f64 + 1.0), 4.0), "body.mesh.axial_divisions")
+                let (section, axial) = (12.0 * n * n + 8.0 * n + 1.0, layers as f64 + 1.0);
+                // Named at the larger factor, where the typo most likely is.
+                let key = if section > axial { "body.mesh.section_divisions" } else { "body.mesh.axial_divisions" };
+                (estimate(section * axial, 4.0), key)
             }
             MeshSource::Gmsh { .. } => (0.0, ""),
         };
