@@ -15,7 +15,7 @@ fn fill(rows: usize, cols: usize, seed: f64) -> DMatrix<f64> {
     })
 }
 
-fn body() -> ReducedBody {
+pub(crate) fn body() -> ReducedBody {
     let (n_f, n_t) = (3, 2);
     let n_p = n_f + n_t;
     let nodes = vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.1, 0.02, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.01]];
@@ -195,17 +195,22 @@ fn foreign_file_is_refused() {
     assert!(matches!(err, FileError::Read { .. }) && err.to_string().contains("does_not_exist.tflx"));
 }
 
-#[test]
-fn valid_header_with_undecodable_payload_is_refused() {
-    // A correct header and CRC around a payload that is not a ReducedBody.
-    let payload = rmp_serde::to_vec_named(&("not", "a body", 3)).unwrap();
+/// A correct header (length, CRC) around `payload`.
+fn framed(payload: &[u8]) -> Vec<u8> {
     let mut bytes = Vec::new();
     bytes.extend_from_slice(b"TFLXBODY");
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
-    bytes.extend_from_slice(&payload);
-    let (err, msg) = refusal("payload.tflx", &bytes);
+    bytes.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
+}
+
+#[test]
+fn valid_header_with_undecodable_payload_is_refused() {
+    // A correct header and CRC around a payload that is not a ReducedBody.
+    let payload = rmp_serde::to_vec_named(&("not", "a body", 3)).unwrap();
+    let (err, msg) = refusal("payload.tflx", &framed(&payload));
     assert!(matches!(err, FileError::Payload { .. }));
     assert!(msg.contains("undecodable payload"), "{msg}");
 }
@@ -223,4 +228,29 @@ fn a_rod_sized_body_round_trips() {
     assert!(bytes.len() > 2_000_000, "{} bytes", bytes.len());
     // Speed is measured by the benchmark (benches/eigen.rs, `body_file`), not here.
     assert_eq!(file::from_bytes(&bytes).unwrap(), b);
+}
+
+/// Dimensions and counts the data cannot back are refused (found by tests/input_fuzz.rs).
+#[test]
+fn hostile_matrix_dimensions_and_counts_are_refused() {
+    // A matrix whose rows × columns overflow: nalgebra's deserialiser multiplied them
+    // unchecked (a panic in debug builds, a matrix without its data in release).
+    let payload = &file::to_bytes(&body())[HEADER_LEN..];
+    let mut tree: serde_json::Value = rmp_serde::from_slice(payload).unwrap();
+    tree["k_ff"][1] = serde_json::json!(u64::MAX);
+    tree["k_ff"][2] = serde_json::json!(2);
+    let (err, msg) = refusal("dimensions.tflx", &framed(&rmp_serde::to_vec(&tree).unwrap()));
+    assert!(matches!(err, FileError::Payload { .. }), "{err:?}");
+    assert!(msg.contains(&format!("a matrix of {} × 2 has 9 entries", u64::MAX)), "{msg}");
+    // Coordinate counts that do not match the invariants: n_f + n_t overflowed (a panic)
+    // where a body is built from the file.
+    let mut b = body();
+    b.n_f = usize::MAX;
+    let (err, msg) = refusal("counts.tflx", &file::to_bytes(&b));
+    assert!(matches!(err, FileError::Inconsistent { .. }), "{err:?}");
+    assert!(msg.contains(&format!("n_f = {} and n_t = 2 do not add up to the 5 columns", usize::MAX)), "{msg}");
+    let mut b = body();
+    b.n_f_modes = 4;
+    let (_, msg) = refusal("modes.tflx", &file::to_bytes(&b));
+    assert!(msg.contains("inconsistent body: n_f_modes = 4 is more than n_f = 3"), "{msg}");
 }

@@ -137,7 +137,9 @@ impl FlexibleBody {
     pub fn try_new(rb: &ReducedBody) -> Result<FlexibleBody, BodyError> {
         let bad = |message: String| BodyError::Inconsistent { body: rb.name.clone(), message };
         let inv = &rb.invariants;
-        let n_p = rb.n_f + rb.n_t;
+        // Checked: a body built in code (or read by another loader) may carry any counts.
+        let n_p =
+            rb.n_f.checked_add(rb.n_t).ok_or_else(|| bad(format!("n_f = {} + n_t = {} overflows", rb.n_f, rb.n_t)))?;
         if inv.n_p() != n_p || inv.i1.len() != 9 || inv.i2.len() != 9 {
             return Err(bad(format!(
                 "invariants have {} columns (and {} i1, {} i2 entries), expected n_f + n_t = {} (and 9, 9)",

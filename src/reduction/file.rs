@@ -16,6 +16,8 @@
 //! before trying to decode the payload.
 
 use super::ReducedBody;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Deserializer};
 use std::path::Path;
 
 /// The file magic.
@@ -46,6 +48,8 @@ pub enum FileError {
     Corrupted { path: String, expected: u32, found: u32 },
     #[error("{path} has an undecodable payload: {message}")]
     Payload { path: String, message: String },
+    #[error("{path} holds an inconsistent body: {message}")]
+    Inconsistent { path: String, message: String },
 }
 
 /// Serialise a body to the file format (header and payload).
@@ -115,5 +119,51 @@ fn decode(bytes: &[u8], path: &str) -> Result<ReducedBody, FileError> {
     if stored != actual {
         return Err(FileError::Corrupted { path: path(), expected: stored, found: actual });
     }
-    rmp_serde::from_slice(payload).map_err(|e| FileError::Payload { path: path(), message: e.to_string() })
+    let body: ReducedBody =
+        rmp_serde::from_slice(payload).map_err(|e| FileError::Payload { path: path(), message: e.to_string() })?;
+    counts(&body).map_err(|message| FileError::Inconsistent { path: path(), message })?;
+    Ok(body)
+}
+
+/// The body's coordinate counts against the data it holds: a count is only trusted once
+/// it matches the invariants' columns, so that no user of the body sizes anything (or adds
+/// counts, overflowing) by a number the file merely claims.
+fn counts(b: &ReducedBody) -> Result<(), String> {
+    let n_p = b.invariants.n_p();
+    if b.n_f.checked_add(b.n_t) != Some(n_p) {
+        return Err(format!(
+            "n_f = {} and n_t = {} do not add up to the {n_p} columns of its invariants (n_f + n_t)",
+            b.n_f, b.n_t
+        ));
+    }
+    if b.n_f_modes > b.n_f {
+        return Err(format!("n_f_modes = {} is more than n_f = {}", b.n_f_modes, b.n_f));
+    }
+    Ok(())
+}
+
+/// A body matrix as nalgebra writes it (data, rows, columns), with its dimensions checked
+/// before it is built: nalgebra's own deserialiser multiplies the file's row and column
+/// counts unchecked, so hostile counts overflow (a panic in debug builds; in release, a
+/// matrix whose dimensions do not match its data).
+pub(super) fn matrix<'de, D: Deserializer<'de>>(d: D) -> Result<DMatrix<f64>, D::Error> {
+    let (data, rows, cols): (Vec<f64>, usize, usize) = Deserialize::deserialize(d)?;
+    match rows.checked_mul(cols) {
+        Some(n) if n == data.len() => Ok(DMatrix::from_vec(rows, cols, data)),
+        _ => Err(serde::de::Error::custom(format!(
+            "a matrix of {rows} × {cols} has {} entries (its dimensions do not match its data)",
+            data.len()
+        ))),
+    }
+}
+
+/// A list of body matrices, each checked as [`matrix`] checks one.
+pub(super) fn matrices<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<DMatrix<f64>>, D::Error> {
+    struct Checked(DMatrix<f64>);
+    impl<'de> Deserialize<'de> for Checked {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            matrix(d).map(Checked)
+        }
+    }
+    Ok(Vec::<Checked>::deserialize(d)?.into_iter().map(|m| m.0).collect())
 }

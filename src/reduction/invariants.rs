@@ -25,11 +25,13 @@ pub struct Invariants {
     pub mass: f64,
     pub s0: Vector3<f64>,
     /// 3 × n_p: row i is s1_i.
+    #[serde(deserialize_with = "super::file::matrix")]
     pub s1: DMatrix<f64>,
     pub i0: Matrix3<f64>,
     /// Row-major over (i, j): `i1[3 i + j]` is the row i1_ij (length n_p).
     pub i1: Vec<DVector<f64>>,
     /// Row-major over (i, j): `i2[3 i + j]` is i2_ij (n_p × n_p). Note i2_ji = i2_ijᵀ.
+    #[serde(deserialize_with = "super::file::matrices")]
     pub i2: Vec<DMatrix<f64>>,
 }
 

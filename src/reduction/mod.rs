@@ -84,18 +84,24 @@ pub struct ReducedBody {
     /// Inertia invariants over Φ = [B_ff B_fT] (n_p = n_f + n_t columns).
     pub invariants: Invariants,
     /// K̄_ff = B_ffᵀ K B_ff (n_f×n_f).
+    #[serde(deserialize_with = "file::matrix")]
     pub k_ff: DMatrix<f64>,
     /// D̄_ff, modal damping (n_f×n_f); zero when structural damping is off.
+    #[serde(deserialize_with = "file::matrix")]
     pub d_ff: DMatrix<f64>,
     /// K̄_fT = B_ffᵀ (K B_fT − K_uT B_TT) (n_f×n_t).
+    #[serde(deserialize_with = "file::matrix")]
     pub k_ft: DMatrix<f64>,
     /// The p_T block of the strain energy (n_t×n_t; zero without thermal expansion):
     /// B_fTᵀ K B_fT − B_fTᵀ K_uT B_TT − B_TTᵀ K_uTᵀ B_fT + B_TTᵀ K_θθ B_TT. With K̄_ff and
     /// K̄_fT it gives the strain energy ½ ∫ (ε − ε_θ)ᵀ D (ε − ε_θ) dV of any reduced state.
+    #[serde(deserialize_with = "file::matrix")]
     pub k_tt_strain: DMatrix<f64>,
     /// C̄_TT = B_TTᵀ C B_TT (n_t×n_t).
+    #[serde(deserialize_with = "file::matrix")]
     pub c_tt: DMatrix<f64>,
     /// K̄_TT = B_TTᵀ (K_T + H) B_TT (n_t×n_t), conduction plus convection.
+    #[serde(deserialize_with = "file::matrix")]
     pub k_tt: DMatrix<f64>,
     /// Structural interfaces (joint attachment points), in scene order.
     pub interfaces: Vec<InterfaceRows>,
@@ -112,8 +118,10 @@ pub struct InterfaceRows {
     /// Undeformed master position x̄ (body frame), m.
     pub position: [f64; 3],
     /// Translation rows (3 × n_p): master displacement = `translation · p`.
+    #[serde(deserialize_with = "file::matrix")]
     pub translation: DMatrix<f64>,
     /// Rotation rows (3 × n_p): small master rotation vector = `rotation · p`.
+    #[serde(deserialize_with = "file::matrix")]
     pub rotation: DMatrix<f64>,
 }
 
@@ -151,8 +159,10 @@ pub struct FieldRows {
     /// Element connectivity (VTK cell type code per element, node indices in VTK order).
     pub cells: Vec<(u8, Vec<usize>)>,
     /// Φ rows (3N × n_p): node a's displacement is rows 3a..3a+3 times p.
+    #[serde(deserialize_with = "file::matrix")]
     pub displacement: DMatrix<f64>,
     /// B_TT rows (N × n_t): node temperature rises.
+    #[serde(deserialize_with = "file::matrix")]
     pub temperature: DMatrix<f64>,
     /// Capacity-weighted mean temperature rise = `mean_temperature · p_T`.
     pub mean_temperature: DVector<f64>,
