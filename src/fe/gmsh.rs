@@ -155,6 +155,13 @@ impl<'a> Reader<'a> {
         Ok(n)
     }
 
+    /// How many items of at least `min_bytes` bytes the rest of the file can hold: what a
+    /// vector is reserved for, rather than a count that only blank lines back (a count may
+    /// be as large as the lines left, and an element takes tens of bytes in memory).
+    fn room(&self, min_bytes: usize) -> usize {
+        self.bytes.len().saturating_sub(self.pos) / min_bytes.max(1)
+    }
+
     fn end(&mut self, section: &str, start: usize) -> Result<(), FeError> {
         let (ln, text) = self.line(section, start)?;
         if text != format!("$End{section}") {
@@ -268,7 +275,8 @@ impl<'a> Reader<'a> {
             let (bl, b) = self.numbers::<i64>("Nodes", start, 4)?;
             // Each node takes two lines: its tag, then its coordinates.
             let (parametric, n) = (b[2] != 0, self.count(bl, "$Nodes block", b[3], 2)?);
-            let mut tags = Vec::with_capacity(n);
+            // A node takes at least 8 bytes (tag and coordinates lines).
+            let mut tags = Vec::with_capacity(n.min(self.room(8)));
             for _ in 0..n {
                 let (_, t) = self.numbers::<usize>("Nodes", start, 1)?;
                 tags.push(t[0]);
@@ -305,8 +313,10 @@ impl<'a> Reader<'a> {
                 )));
             }
             let nn = node_count_of(&info);
+            // An element line holds nn + 1 numbers, at least two bytes each.
+            let cap = n.min(self.room(2 * (nn + 1)));
             let mut block =
-                Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n), tags: Vec::with_capacity(n) };
+                Block { dim, entity, info, line: bl, elements: Vec::with_capacity(cap), tags: Vec::with_capacity(cap) };
             for _ in 0..n {
                 let (ln, v) = self.numbers::<usize>("Elements", start, 1)?;
                 if v.len() != nn + 1 {
