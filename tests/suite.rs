@@ -35,6 +35,7 @@ mod fmi_core;
 mod fmi_header;
 mod fmi_model_description;
 mod gmsh_import;
+mod input_fuzz;
 mod mech_first_order;
 mod mech_joints;
 mod mech_rigid;
