@@ -1,7 +1,8 @@
 //! Mutation fuzzing of the readers of untrusted files: the Gmsh reader (`fe::build_mesh`),
-//! the scene loader with its validation (`scene::any_from_toml_str`, what `thermoflex
-//! simulate` runs on a scene file) and the reduced-body file loader (`reduction::file`, then
-//! `body::FreeBody::new`, the check every loaded body gets before use).
+//! the scene loader with its validation (`scene::load_any`, what `thermoflex simulate` runs
+//! on a scene file, and its text form `any_from_toml_str`) and the reduced-body file loader
+//! (`reduction::file`, then `body::FreeBody::new`, the check every loaded body gets before
+//! use).
 //!
 //! The committed meshes, scenes and a small body file are mutated by a seeded PRNG (byte
 //! flips, truncations, deleted, duplicated and swapped lines, numbers replaced by hostile
@@ -21,7 +22,7 @@ use std::sync::Once;
 use std::time::{Duration, Instant};
 use thermoflex::fe::build_mesh;
 use thermoflex::reduction::file;
-use thermoflex::scene::{MeshSource, SceneFile, any_from_toml_str};
+use thermoflex::scene::{MeshSource, SceneFile, any_from_toml_str, load_any};
 
 /// Cases per reader in one run (each reader some 5 to 20 s in the dev profile on a loaded
 /// two-core machine; the readers run in parallel).
@@ -588,6 +589,7 @@ fn mutate_toml(rng: &mut Rng, text: &str) -> Option<(String, String)> {
 fn scene_loader_survives_mutated_scenes() {
     let scenes = committed(&["scenes", "tests/data"], "toml");
     assert!(scenes.len() >= 10, "the committed scenes are found: {scenes:?}");
+    let dir = scratch_dir("scene");
     let mut c = Campaign::new("scene");
     let per_scene = SCENE_CASES * scale() / scenes.len();
     for (s, path) in scenes.iter().enumerate() {
@@ -610,7 +612,19 @@ fn scene_loader_survives_mutated_scenes() {
                 }
             };
             let label = format!("{origin} case {k}: {what}");
-            c.case(&label, || load_scene(&text, &origin));
+            if k % 8 == 0 {
+                // Through the file, as `simulate` reads it: a format-1 scene's Gmsh path is
+                // checked against the scene's folder too.
+                let file = dir.join(path.file_name().expect("a file name"));
+                std::fs::write(&file, &text).expect("a scratch file");
+                c.case(&label, || match load_any(&file) {
+                    Ok((scene, _)) => derived(&scene),
+                    Err(e) if e.to_string().contains(&file.display().to_string()) => Ok(()),
+                    Err(e) => Err(format!("the error does not name the scene: {e}")),
+                });
+            } else {
+                c.case(&label, || load_scene(&text, &origin));
+            }
         }
     }
     // Nesting and key depth the parser must bound (a recursion without a limit would
@@ -626,6 +640,7 @@ fn scene_loader_survives_mutated_scenes() {
     for (what, text) in bombs {
         c.case(what, || load_scene(&text, "bomb.toml"));
     }
+    let _ = std::fs::remove_dir_all(&dir);
     c.finish();
 }
 
@@ -633,22 +648,27 @@ fn scene_loader_survives_mutated_scenes() {
 /// work; `Err` when a refusal does not name the scene.
 fn load_scene(text: &str, origin: &str) -> Result<(), String> {
     match any_from_toml_str(text, origin) {
-        // What the commands derive from a loaded scene before any work.
-        Ok(SceneFile::Single(scene)) => {
+        Ok(scene) => derived(&scene),
+        Err(e) if e.to_string().contains(origin) => Ok(()),
+        Err(e) => Err(format!("the error does not name the scene: {e}")),
+    }
+}
+
+/// What the commands derive from a loaded scene before any work.
+fn derived(scene: &SceneFile) -> Result<(), String> {
+    match scene {
+        SceneFile::Single(scene) => {
             let _ = (scene.thermal_time_scales(), scene.body_input());
-            Ok(())
         }
-        Ok(SceneFile::System(system)) => {
+        SceneFile::System(system) => {
             for i in 0..system.bodies.len() {
                 if let Some(scene) = system.body_scene(i) {
                     let _ = (scene.thermal_time_scales(), scene.body_input());
                 }
             }
-            Ok(())
         }
-        Err(e) if e.to_string().contains(origin) => Ok(()),
-        Err(e) => Err(format!("the error does not name the scene: {e}")),
     }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------
