@@ -141,7 +141,7 @@ impl<'a> Reader<'a> {
         if n < 0 {
             return Err(self.err(ln, format!("{what}: expected a count >= 0, found {n}")));
         }
-        let n = n as usize;
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
         if n.saturating_mul(per_item) > left {
             return Err(self.err(
                 ln,
@@ -153,6 +153,13 @@ impl<'a> Reader<'a> {
             ));
         }
         Ok(n)
+    }
+
+    /// How many items of at least `min_bytes` bytes the rest of the file can hold: what a
+    /// vector is reserved for, rather than a count that only blank lines back (a count may
+    /// be as large as the lines left, and an element takes tens of bytes in memory).
+    fn room(&self, min_bytes: usize) -> usize {
+        self.bytes.len().saturating_sub(self.pos) / min_bytes.max(1)
     }
 
     fn end(&mut self, section: &str, start: usize) -> Result<(), FeError> {
@@ -237,7 +244,8 @@ impl<'a> Reader<'a> {
                 // Points: tag x y z nPhys phys…; others: tag 6×bbox nPhys phys… nBound bound….
                 let skip = if dim == 0 { 4 } else { 7 };
                 let (ln, v) = self.numbers::<f64>("Entities", start, skip + 1)?;
-                let tag = v[0] as i64;
+                let tag = int_tag(v[0])
+                    .ok_or_else(|| self.err(ln, format!("entity tag {}: expected a whole number", v[0])))?;
                 let room = v.len() - skip - 1;
                 let np = v[skip];
                 if !(np >= 0.0 && np.fract() == 0.0 && np <= room as f64) {
@@ -247,7 +255,14 @@ impl<'a> Reader<'a> {
                     ));
                 }
                 let np = np as usize;
-                let phys: Vec<i64> = v[skip + 1..skip + 1 + np].iter().map(|&t| t as i64).collect();
+                let phys = v[skip + 1..skip + 1 + np]
+                    .iter()
+                    .map(|&t| {
+                        int_tag(t).ok_or_else(|| {
+                            self.err(ln, format!("entity {tag}: physical tag {t} is not a whole number"))
+                        })
+                    })
+                    .collect::<Result<Vec<i64>, _>>()?;
                 f.entities.insert((dim as i64, tag), (phys, ln));
             }
         }
@@ -260,7 +275,8 @@ impl<'a> Reader<'a> {
             let (bl, b) = self.numbers::<i64>("Nodes", start, 4)?;
             // Each node takes two lines: its tag, then its coordinates.
             let (parametric, n) = (b[2] != 0, self.count(bl, "$Nodes block", b[3], 2)?);
-            let mut tags = Vec::with_capacity(n);
+            // A node takes at least 8 bytes (tag and coordinates lines).
+            let mut tags = Vec::with_capacity(n.min(self.room(8)));
             for _ in 0..n {
                 let (_, t) = self.numbers::<usize>("Nodes", start, 1)?;
                 tags.push(t[0]);
@@ -297,8 +313,10 @@ impl<'a> Reader<'a> {
                 )));
             }
             let nn = node_count_of(&info);
+            // An element line holds nn + 1 numbers, at least two bytes each.
+            let cap = n.min(self.room(2 * (nn + 1)));
             let mut block =
-                Block { dim, entity, info, line: bl, elements: Vec::with_capacity(n), tags: Vec::with_capacity(n) };
+                Block { dim, entity, info, line: bl, elements: Vec::with_capacity(cap), tags: Vec::with_capacity(cap) };
             for _ in 0..n {
                 let (ln, v) = self.numbers::<usize>("Elements", start, 1)?;
                 if v.len() != nn + 1 {
@@ -314,6 +332,12 @@ impl<'a> Reader<'a> {
         }
         self.end("Elements", start)
     }
+}
+
+/// A tag the file writes as a number among coordinates: a whole number within Gmsh's
+/// (C `int`) range, so that its sign can be dropped (`abs`) and it can be compared exactly.
+fn int_tag(x: f64) -> Option<i64> {
+    (x.fract() == 0.0 && x.abs() <= i32::MAX as f64).then_some(x as i64)
 }
 
 fn parse_numbers<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
