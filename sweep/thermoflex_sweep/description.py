@@ -15,7 +15,7 @@ import tomllib
 
 from . import sampling
 
-PATHS = ("monolithic", "fmu")
+PATHS = ("monolithic",)
 COMBINE = ("product", "zip", "latin_hypercube", "sobol")
 STATISTICS = ("final", "min", "max", "rms")
 # Scene keys that never change a reduced body: a case that varies only these reuses the
@@ -139,6 +139,8 @@ def load(path: str | pathlib.Path) -> Sweep:
     if not scene_path.is_file():
         fail("scene", f"{scene_path} does not exist")
     run_path = doc.get("path", "monolithic")
+    if run_path == "fmu":
+        fail("path", "the FMU path (the body's FMU under fmpy) is not available yet; use \"monolithic\"")
     if run_path not in PATHS:
         fail("path", f"expected one of {', '.join(PATHS)}, got {run_path!r}")
     combine = doc.get("combine", "product")

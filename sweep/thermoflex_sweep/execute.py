@@ -104,7 +104,6 @@ def run_sweep(
         "scene": str(sweep.scene),
         "out": str(out.resolve()),
         "cache": str((out / "bodies").resolve()),
-        "path": sweep.path,
         "probes": list(sweep.outputs.probes),
         "statistics": list(sweep.outputs.statistics),
         "run_overrides": _run_overrides(sweep),

@@ -1,5 +1,5 @@
 """What a worker does: prepare a case's reduced bodies, run one case with ``thermoflex
-simulate`` (or the FMU path), reduce its history to the sweep's outputs, and write its
+simulate``, reduce its history to the sweep's outputs, and write its
 result atomically under the case's hash.
 
 A case runs in a folder of its own attempt (``cases/.HASH.ATTEMPT``), which is renamed to
@@ -124,18 +124,11 @@ def run_case(ctx: dict, case: dict, bodies: dict) -> dict:
     cache = pathlib.Path(ctx["cache"])
     _install_bodies(cache, bodies)
     t0 = time.perf_counter()
-    if ctx["path"] == "fmu":
-        from .fmu_path import run_fmu_case
-
-        status, error = run_fmu_case(ctx, case, attempt)
-    else:
-        args = [ctx["thermoflex"], "simulate", ctx["scene"], "--out", str(attempt), "--cache", str(cache)]
-        for o in case["overrides"]:
-            args += ["--set", o]
-        for o in ctx["run_overrides"]:
-            args += ["--set", o]
-        proc = _thermoflex(args)
-        status, error = ("ok", None) if proc.returncode == 0 else ("failed", _error_of(proc))
+    args = [ctx["thermoflex"], "simulate", ctx["scene"], "--out", str(attempt), "--cache", str(cache)]
+    for o in case["overrides"] + ctx["run_overrides"]:
+        args += ["--set", o]
+    proc = _thermoflex(args)
+    status, error = ("ok", None) if proc.returncode == 0 else ("failed", _error_of(proc))
     wall = time.perf_counter() - t0
     result = {"case": case["hash"], "index": case["index"], "values": case["values"], "status": status,
               "error": error, "wall_s": wall, "worker_pid": os.getpid(), "outputs": {}}
