@@ -35,8 +35,12 @@ struct Fixture {
 
 impl Fixture {
     fn new(tag: &str) -> Fixture {
+        Fixture::with_body(tag, fmi_common::default_body())
+    }
+    fn with_body(tag: &str, body: &thermoflex::reduction::ReducedBody) -> Fixture {
         let dir = std::env::temp_dir().join(format!("thermoflex-abi-{tag}-{}", std::process::id()));
-        fmi_common::write_default_resources(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        thermoflex::fmi::resources::write_body(&dir, body).unwrap();
         let guid = CString::new(guid(&dir).unwrap()).unwrap();
         let uri = CString::new(format!("file://{}", dir.display()).replace(' ', "%20")).unwrap();
         Fixture { dir, guid, uri }
@@ -203,6 +207,48 @@ fn bad_arguments_are_errors() {
         let m = log.lock().unwrap().last().cloned().unwrap_or_default();
         assert!(m.contains("fmi2Instantiate") && m.contains(expect), "{m:?} lacks {expect}");
     }
+}
+
+/// A freed, doubly freed or foreign handle is refused with fmi2Error, without the library
+/// reading or writing through it (the registry of live instances decides, not the memory);
+/// another instance is unaffected. The fake instance carries the magic number the library
+/// once recognised instances by: a pointer check that reads the memory would take it for an
+/// instance (and crash on its garbage fields).
+#[test]
+fn freed_and_foreign_handles_are_refused() {
+    let f = Fixture::new("handles");
+    let a = Inst::new(&f, fmi2ModelExchange);
+    let b = Inst::new(&f, fmi2ModelExchange);
+    let vr = [0u32];
+    let mut v = [-1.0];
+    // Every word the magic: wherever the field lies in the (Rust-ordered) struct.
+    let mut fake = [0x7468_6572_6d6f_666cu64; 256];
+    let before = fake;
+    let mut stack_int: i32 = 42;
+    unsafe {
+        b.init();
+        fmi2FreeInstance(a.c);
+        fmi2FreeInstance(a.c);
+        assert_eq!(fmi2GetReal(a.c, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2Error);
+        assert_eq!(fmi2Reset(a.c), fmi2Error);
+        assert_eq!(v, [-1.0], "a refused getter writes nothing");
+        for foreign in [fake.as_mut_ptr() as fmi2Component, &mut stack_int as *mut i32 as fmi2Component] {
+            assert_eq!(fmi2GetReal(foreign, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2Error);
+            assert_eq!(fmi2EnterInitializationMode(foreign), fmi2Error);
+            fmi2FreeInstance(foreign);
+        }
+        assert_eq!((fake, stack_int), (before, 42), "the foreign memory is untouched");
+        assert_eq!(fmi2GetReal(b.c, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2OK);
+        assert_eq!(v, [0.0]);
+        // An FMU state freed through one copy of its pointer is refused through another.
+        let mut fs: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(b.c, &mut fs), fmi2OK);
+        let mut stale = fs;
+        assert_eq!(fmi2FreeFMUstate(b.c, &mut fs), fmi2OK);
+        b.expect_error(fmi2SetFMUstate(b.c, stale), "fmi2SetFMUstate", "not a live FMU state");
+        b.expect_error(fmi2FreeFMUstate(b.c, &mut stale), "fmi2FreeFMUstate", "not a live FMU state");
+    }
+    // `a` is dropped (freed a third time) at the end: still refused, still harmless.
 }
 
 #[test]

@@ -10,9 +10,11 @@
 use super::core::{Causality, Model, ModelState, Slot};
 use super::resources;
 use libc::{c_char, c_int, c_void, size_t};
+use std::collections::BTreeSet;
 use std::ffi::{CStr, CString};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
+use std::sync::Mutex;
 
 pub(crate) const OK: c_int = 0;
 pub(crate) const DISCARD: c_int = 2;
@@ -98,13 +100,42 @@ pub(crate) enum Api {
 /// The host's logger in a version-neutral form: (instance name, status, category, message).
 pub(crate) type LogFn = Box<dyn Fn(&CStr, c_int, &CStr, &str)>;
 
-const MAGIC: u64 = 0x7468_6572_6d6f_666c; // "thermofl"
-const DEAD: u64 = 0;
-const STATE_MAGIC: u64 = 0x7466_5f73_7461_7465; // "tf_state"
+/// A process-wide set of the live handles of one kind (the addresses of the boxes handed to
+/// the host). A handle is looked up here before it is dereferenced, so a freed, foreign or
+/// null pointer is refused without reading the memory it points to (reading a magic number
+/// through it would itself be a read of freed memory). It cannot tell a stale handle from a
+/// new instance the allocator placed at the same address; FMI forbids using a handle after
+/// freeing it, so such a host frees or drives the newer instance, not memory that is gone.
+struct Registry(Mutex<BTreeSet<usize>>);
 
-/// One FMU instance (the handle is a `Box<Instance>` pointer; there is no global state).
+impl Registry {
+    const fn new() -> Registry {
+        Registry(Mutex::new(BTreeSet::new()))
+    }
+    fn set(&self) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
+        // Nothing panics while the lock is held, so a poisoned set is still consistent.
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+    fn insert(&self, p: *mut c_void) {
+        self.set().insert(p as usize);
+    }
+    /// Whether `p` was live; it is not any more. Exactly one of two racing frees gets `true`.
+    fn remove(&self, p: *mut c_void) -> bool {
+        self.set().remove(&(p as usize))
+    }
+    fn contains(&self, p: *mut c_void) -> bool {
+        self.set().contains(&(p as usize))
+    }
+}
+
+/// The live instances (`fmi2Component` / `fmi3Instance` handles).
+static INSTANCES: Registry = Registry::new();
+/// The live FMU states (`fmi2FMUstate` / `fmi3FMUState` handles).
+static STATES: Registry = Registry::new();
+
+/// One FMU instance (the handle is a `Box<Instance>` pointer, registered in [`INSTANCES`]
+/// while it is alive).
 pub(crate) struct Instance {
-    magic: u64,
     pub version: Version,
     name: CString,
     pub co_simulation: bool,
@@ -183,7 +214,6 @@ pub(crate) fn instantiate(
         let body = resources::load_body(&dir).map_err(err)?;
         let model = Model::new(&body).map_err(err)?;
         Ok(Box::new(Instance {
-            magic: MAGIC,
             version,
             name: cname.clone(),
             co_simulation,
@@ -198,7 +228,9 @@ pub(crate) fn instantiate(
     match result {
         Ok(Ok(mut inst)) => {
             inst.log = log;
-            Box::into_raw(inst) as *mut c_void
+            let handle = Box::into_raw(inst) as *mut c_void;
+            INSTANCES.insert(handle);
+            handle
         }
         Ok(Err((name, msg))) => {
             log(&name, ERROR, c"logStatusError", &format!("{func}: {msg}"));
@@ -211,35 +243,35 @@ pub(crate) fn instantiate(
     }
 }
 
-/// Free an instance; a null, dead or foreign handle is ignored.
+/// Free an instance; a null, freed or foreign handle is ignored (it is not registered, so
+/// nothing is read through it).
 pub(crate) fn free(c: *mut c_void, version: Version) {
     // SAFETY: see `instance`.
-    if let Some(inst) = unsafe { instance(c) } {
-        if inst.version != version {
-            inst.log_error(&format!(
-                "{}FreeInstance: the instance was made by the other FMI version's functions; not freed",
-                version.prefix()
-            ));
-            return;
-        }
+    let Some(inst) = (unsafe { instance(c) }) else { return };
+    if inst.version != version {
+        inst.log_error(&format!(
+            "{}FreeInstance: the instance was made by the other FMI version's functions; not freed",
+            version.prefix()
+        ));
+        return;
+    }
+    inst.log_call(&format!("{}FreeInstance", version.prefix()));
+    if INSTANCES.remove(c) {
         let _ = catch_unwind(AssertUnwindSafe(|| {
-            inst.log_call(&format!("{}FreeInstance", version.prefix()));
-            inst.magic = DEAD;
-            // SAFETY: the handle came from Box::into_raw in `instantiate`.
+            // SAFETY: the handle came from Box::into_raw in `instantiate` and was live until
+            // the line above unregistered it.
             drop(unsafe { Box::from_raw(c as *mut Instance) });
         }));
     }
 }
 
-/// The instance behind a handle, if it is one of ours and alive (a freed or foreign pointer
-/// is detected on a best-effort basis through the magic number).
+/// The instance behind a handle, if the handle is live: returned by an instantiate function
+/// and not yet freed. Anything else (null, freed, a pointer to something else) is `None`,
+/// decided from the registry alone.
 unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance>() != 0 {
-        return None;
-    }
-    // SAFETY: the host passes a handle returned by an instantiate function and not yet freed.
-    let inst = unsafe { &mut *(c as *mut Instance) };
-    (inst.magic == MAGIC).then_some(inst)
+    // SAFETY: a registered handle points to a live `Instance` (FMI forbids concurrent calls
+    // on one instance, so no other reference to it is in use).
+    INSTANCES.contains(c).then(|| unsafe { &mut *(c as *mut Instance) })
 }
 
 /// Common frame of every instance function: check the handle, the version, the interface
@@ -446,7 +478,6 @@ pub(crate) fn setup_experiment(
 
 /// A saved FMU state.
 struct Snapshot {
-    magic: u64,
     machine: State,
     last_successful_time: f64,
     model: ModelState,
@@ -454,12 +485,7 @@ struct Snapshot {
 
 impl Snapshot {
     fn of(inst: &Instance) -> Snapshot {
-        Snapshot {
-            magic: STATE_MAGIC,
-            machine: inst.state,
-            last_successful_time: inst.last_successful_time,
-            model: inst.model.snapshot(),
-        }
+        Snapshot { machine: inst.state, last_successful_time: inst.last_successful_time, model: inst.model.snapshot() }
     }
     fn to_bytes(&self) -> Vec<u8> {
         let mut b = vec![self.machine as u32 as u8];
@@ -474,21 +500,20 @@ impl Snapshot {
         let machine = State::from_u8(bytes[0]).ok_or("serialized FMU state: bad machine state")?;
         let last = f64::from_le_bytes(bytes[1..9].try_into().map_err(|_| "serialized FMU state: truncated")?);
         let model = ModelState::from_bytes(&bytes[9..], model.layout())?;
-        Ok(Snapshot { magic: STATE_MAGIC, machine, last_successful_time: last, model })
+        Ok(Snapshot { machine, last_successful_time: last, model })
     }
 }
 
-/// The snapshot behind an FMU-state pointer.
+/// The snapshot behind an FMU-state pointer, if it is live (registered in [`STATES`]).
 unsafe fn snapshot_ref<'a>(s: *mut c_void) -> Result<&'a mut Snapshot, String> {
-    if s.is_null() || (s as usize) % std::mem::align_of::<Snapshot>() != 0 {
-        return Err("FMUstate is null or not an FMU state of this FMU".into());
+    if s.is_null() {
+        return Err("FMUstate is null".into());
     }
-    // SAFETY: the host passes a state returned by a get or deserialize function.
-    let snap = unsafe { &mut *(s as *mut Snapshot) };
-    if snap.magic != STATE_MAGIC {
+    if !STATES.contains(s) {
         return Err("FMUstate is not a live FMU state of this FMU (freed, or foreign)".into());
     }
-    Ok(snap)
+    // SAFETY: a registered state points to a live `Snapshot`.
+    Ok(unsafe { &mut *(s as *mut Snapshot) })
 }
 
 /// Store `snap` in `*slot`: a new state when it is null, else overwrite the state the host
@@ -497,6 +522,7 @@ unsafe fn store(slot: *mut *mut c_void, snap: Snapshot) -> Result<(), String> {
     let slot = unsafe { out_ptr(slot, "FMUstate") }?;
     if slot.is_null() {
         *slot = Box::into_raw(Box::new(snap)) as *mut c_void;
+        STATES.insert(*slot);
     } else {
         *unsafe { snapshot_ref(*slot) }? = snap;
     }
@@ -523,9 +549,10 @@ pub(crate) unsafe fn free_fmu_state(slot: *mut *mut c_void) -> Result<(), String
     if slot.is_null() {
         return Ok(());
     }
-    let snap = unsafe { snapshot_ref(*slot) }?;
-    snap.magic = DEAD;
-    // SAFETY: the state came from Box::into_raw in `store`.
+    if !STATES.remove(*slot) {
+        return Err("FMUstate is not a live FMU state of this FMU (freed, or foreign)".into());
+    }
+    // SAFETY: the state came from Box::into_raw in `store` and was live until now.
     drop(unsafe { Box::from_raw(*slot as *mut Snapshot) });
     *slot = std::ptr::null_mut();
     Ok(())
