@@ -120,12 +120,57 @@ fn write_fmu(
     Ok(xml)
 }
 
-/// The cdylib to package: `libthermoflex.so` next to the running executable or in its
-/// parent (cargo puts test and example binaries in `target/<profile>/{deps,examples}`).
+/// The cdylib to package, `libthermoflex.so`, found relative to the running executable (see
+/// [`library_candidates`]); `None` when there is none ([`library_not_found`] says where it
+/// looked).
 pub fn find_library() -> Option<PathBuf> {
     let exe = std::env::current_exe().ok()?;
+    newest(library_candidates(&exe))
+}
+
+/// Where cargo leaves `libthermoflex.so` relative to an executable `exe` in
+/// `target/<profile>/`: next to it when the library was asked for (`cargo build`), else only
+/// in `deps/` (`cargo run -- …` builds the binary, and the cdylib with it, but puts the
+/// library only there); for test and example binaries (in `target/<profile>/deps` and
+/// `…/examples`) the same two places one folder up. In search order.
+pub fn library_candidates(exe: &Path) -> Vec<PathBuf> {
     let file = format!("lib{MODEL_IDENTIFIER}.so");
-    exe.ancestors().skip(1).take(3).map(|d| d.join(&file)).find(|p| p.is_file())
+    let mut out: Vec<PathBuf> = Vec::new();
+    for dir in exe.ancestors().skip(1).take(2) {
+        for p in [dir.join(&file), dir.join("deps").join(&file)] {
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// The most recently modified of the existing `paths`, the first on a tie: a library left
+/// next to the executable by an earlier `cargo build` is older than the one a later
+/// `cargo run` rebuilt in `deps/`, and packaging it would ship stale code.
+fn newest(paths: Vec<PathBuf>) -> Option<PathBuf> {
+    let mut best: Option<(std::time::SystemTime, PathBuf)> = None;
+    for p in paths {
+        let Ok(modified) = std::fs::metadata(&p).and_then(|m| m.modified()) else { continue };
+        if best.as_ref().is_none_or(|(t, _)| modified > *t) {
+            best = Some((modified, p));
+        }
+    }
+    best.map(|(_, p)| p)
+}
+
+/// Why [`find_library`] found nothing, and what to do: the places searched, how to build the
+/// library, and `alternative` (the caller's way around, e.g. an option naming the library).
+pub fn library_not_found(alternative: &str) -> String {
+    let searched = match std::env::current_exe() {
+        Ok(exe) => library_candidates(&exe).iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+        Err(e) => format!("(the executable's path is unknown: {e})"),
+    };
+    format!(
+        "lib{MODEL_IDENTIFIER}.so (the FMU's library) was not found; looked for {searched}. Build it with \
+         `cargo build --release` (`cargo build` for a debug executable), or {alternative}"
+    )
 }
 
 fn documentation(name: &str, summary: &str, version: FmiVersion) -> String {

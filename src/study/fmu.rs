@@ -105,9 +105,7 @@ pub fn configure(
         return FmuPath::Skip(format!("{} not found (the FMU path runs from a source checkout)", script.display()));
     }
     let Some(library) = crate::fmi::package::find_library() else {
-        return FmuPath::Skip(
-            "libthermoflex.so not found next to the executable (cargo build builds the cdylib)".into(),
-        );
+        return FmuPath::Skip(crate::fmi::package::library_not_found("run with --no-fmu"));
     };
     FmuPath::Run(FmuOptions {
         python,

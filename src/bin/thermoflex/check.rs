@@ -93,9 +93,9 @@ pub fn run(args: Args) -> Result<bool, String> {
         let file = match &args.fmu {
             Some(f) => f.clone(),
             None => {
-                let library = library.as_ref().ok_or(
-                    "libthermoflex.so not found next to the thermoflex executable (build the crate's cdylib: cargo build)",
-                )?;
+                let library = library.as_ref().ok_or_else(|| {
+                    thermoflex::fmi::package::library_not_found("pass a packaged FMU with --fmu FILE")
+                })?;
                 let rb = reduced.iter().find(|r| &r.name == body).ok_or("a flexible body has no reduced body")?;
                 let path = out.join(format!("{}_{body}.fmu", scene.name));
                 thermoflex::fmi::package_body(

@@ -18,7 +18,7 @@ pub struct Args {
     /// Use this reduced body file (from `thermoflex reduce`) instead of reducing the scene.
     #[arg(long)]
     body: Option<PathBuf>,
-    /// The cdylib to package (default: libthermoflex.so next to this executable).
+    /// The cdylib to package (default: libthermoflex.so next to this executable or in its deps/ folder).
     #[arg(long)]
     library: Option<PathBuf>,
     /// Also write the model description to this file.
@@ -38,16 +38,15 @@ fn parse_version(s: &str) -> Result<fmi::FmiVersion, String> {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    // The library first: a missing one is reported before a reduction of minutes.
+    let library = match args.library.clone().or_else(fmi::package::find_library) {
+        Some(l) => l,
+        None => return Err(fmi::package::library_not_found("pass it with --library FILE")),
+    };
     let (scene, base, body) = common::scene_and_body(args.scene.as_deref(), args.body.as_deref())?;
     let body = match body {
         Some(rb) => rb,
         None => common::reduce_with_bar(&scene, &base)?.0,
-    };
-    let library = match args.library.clone().or_else(fmi::package::find_library) {
-        Some(l) => l,
-        None => {
-            return Err("libthermoflex.so was not found next to the executable (build it with `cargo build`) — pass it with --library".into());
-        }
     };
     let xml =
         fmi::package_body(&body, &library, &scene.name, &args.out, args.fmi_version).map_err(|e| e.to_string())?;
