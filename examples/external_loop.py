@@ -185,7 +185,10 @@ class ExternalLoop:
         it, body y = z × u (the universal joint's rod-side axis), velocities from the crank
         speed (the monolithic model's consistent initial state)."""
         sc, rod = self.scene, self.rod
-        g = dict(zip(["g[1]", "g[2]", "g[3]"], sc.gravity))
+        # The FMU has g only when its body was reduced with gravity (loads.gravity given).
+        g = dict(zip(["g[1]", "g[2]", "g[3]"], sc.gravity)) if "g[1]" in rod.vr else {}
+        if not g and any(sc.gravity):
+            raise SystemExit("the scene has gravity but the FMU has no g: its body was reduced without it")
         inputs0 = {k: f(0.0) for k, f in sc.patch_inputs.items()}
         # Marker 1's body position: read it with the identity pose.
         rod.start({**g, "theta0[1]": 1.0}, inputs0)

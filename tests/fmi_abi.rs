@@ -251,6 +251,63 @@ fn freed_and_foreign_handles_are_refused() {
     // `a` is dropped (freed a third time) at the end: still refused, still harmless.
 }
 
+/// `g[1..3]` exist exactly when gravity acts: the default rod (its scene has no
+/// `loads.gravity`) has none, in the model and its description; the same rod with the gravity
+/// effect has them, and a free body at rest in any orientation then falls with the reference
+/// acceleration g that was set (uniform gravity moves every particle alike: ω̇ = 0, p̈_f = 0).
+/// The reduction does not read gravity (only the effect switch is stored), so switching the
+/// effect on in the reduced default rod gives what reducing its scene with gravity would.
+#[test]
+fn gravity_acts_where_its_parameters_exist() {
+    use thermoflex::fmi::{FmiVersion, package::model_description_of};
+    let is_g = |name: &str| name.starts_with("g[");
+    assert!(!model().variables().iter().any(|v| is_g(&v.name)));
+    let xml = model_description_of(fmi_common::default_body(), "rod", FmiVersion::V2).unwrap();
+    assert!(!xml.contains(r#"name="g["#));
+
+    let mut rb = fmi_common::default_body().clone();
+    rb.effects.gravity = true;
+    let m = thermoflex::fmi::core::Model::new(&rb).unwrap();
+    let vr = |name: &str| m.variables().iter().find(|v| v.name == name).unwrap().value_reference;
+    assert!(model_description_of(&rb, "rod", FmiVersion::V2).unwrap().contains(r#"name="g[3]""#));
+    let f = Fixture::with_body("gravity", &rb);
+    let g = [1.5, -2.0, -9.81];
+    // Rotated start (a third of a turn about (1, 1, 1)): the weight enters in body axes.
+    let theta = [0.5, 0.5, 0.5, 0.5];
+    let me = Inst::new(&f, fmi2ModelExchange);
+    let n = m.n_states();
+    let mut dx = vec![0.0; n];
+    unsafe {
+        let set = |name: &str, v: f64| assert_eq!(fmi2SetReal(me.c, &vr(name), 1, &v), fmi2OK);
+        for i in 0..3 {
+            set(&format!("g[{}]", i + 1), g[i]);
+        }
+        for i in 0..4 {
+            set(&format!("theta0[{}]", i + 1), theta[i]);
+        }
+        me.init();
+        assert_eq!(fmi2GetDerivatives(me.c, dx.as_mut_ptr(), n), fmi2OK);
+    }
+    let der = |name: &str| match m.variables().iter().find(|v| v.name == format!("der({name})")).unwrap().slot {
+        thermoflex::fmi::core::Slot::Derivative(i) => dx[i],
+        other => panic!("der({name}) is in {other:?}"),
+    };
+    for i in 0..3 {
+        let a = der(&format!("R_dot[{}]", i + 1));
+        assert!((a - g[i]).abs() < 1e-9 * 9.81, "R̈_{} = {a}, g = {}", i + 1, g[i]);
+        let w = der(&format!("omega[{}]", i + 1));
+        assert!(w.abs() < 1e-6, "ω̇_{} = {w}", i + 1);
+    }
+    // Modal accelerations against those of a vibration at the nominal amplitude, p_nom ω²
+    // (ω = nominal rate / nominal amplitude).
+    let (l, nom) = (m.layout(), m.nominals());
+    for i in 0..l.n_f {
+        let a = der(&format!("p_f_dot[{}]", i + 1));
+        let scale = nom[l.v0() + 6 + i].powi(2) / nom[7 + i];
+        assert!(a.abs() < 1e-6 * scale, "p̈_f,{} = {a} (vibration scale {scale})", i + 1);
+    }
+}
+
 #[test]
 fn co_simulation_status_and_state() {
     let f = Fixture::new("cs");

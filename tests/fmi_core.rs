@@ -205,7 +205,7 @@ fn thermal_directional_derivative_is_the_heat_equation_jacobian() {
         assert!((out[i] - jac[(i, 0)]).abs() < 1e-7 * scale, "row {i}: {} vs {}", out[i], jac[(i, 0)]);
     }
     // Parameters are not knowns.
-    assert!(m.directional_derivative(&unknowns[..1], &[vr(&m, "g[3]")], &[1.0], &mut out[..1]).is_err());
+    assert!(m.directional_derivative(&unknowns[..1], &[vr(&m, "solver.step")], &[1.0], &mut out[..1]).is_err());
 }
 
 #[test]

@@ -389,11 +389,15 @@ fn start_values(model: &Model, b: usize) -> Result<Vec<(String, f64)>, String> {
     let c = solver.config(b);
     let q = c.rot.quaternion();
     let mut v = Vec::new();
+    // The FMU has `g` only when its body was reduced with gravity.
+    let gravity = model.flexible.iter().any(|(i, f)| *i == b && f.effects().gravity);
     for i in 0..3 {
         v.push((format!("R0[{}]", i + 1), c.r[i]));
         v.push((format!("R_dot0[{}]", i + 1), c.r_dot[i]));
         v.push((format!("omega0[{}]", i + 1), c.omega[i]));
-        v.push((format!("g[{}]", i + 1), model.mechanism.gravity[i]));
+        if gravity {
+            v.push((format!("g[{}]", i + 1), model.mechanism.gravity[i]));
+        }
     }
     for (i, x) in [q.w, q.i, q.j, q.k].iter().enumerate() {
         v.push((format!("theta0[{}]", i + 1), *x));

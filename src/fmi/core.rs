@@ -360,6 +360,12 @@ impl Model {
     pub fn internal_step(&self) -> f64 {
         self.state.parameters[self.layout.p_step()]
     }
+    /// Whether the body was reduced with the gravity effect: only then has the model the
+    /// parameters `g[1..3]`, and only then does gravity act.
+    pub fn has_gravity(&self) -> bool {
+        self.free.body().effects().gravity
+    }
+    /// The gravitational acceleration, global, m/s² (zero without [`Model::has_gravity`]).
     pub fn gravity(&self) -> Vector3<f64> {
         let g = self.layout.p_gravity();
         Vector3::from_column_slice(&self.state.parameters[g..g + 3])
@@ -554,10 +560,12 @@ impl Model {
         } else if i < l.n_q() {
             vec![Dep::State(v0 + 6 + (i - 7))]
         } else if i < l.z0() {
-            // v̇: every state, every input, and gravity.
+            // v̇: every state, every input, and gravity when it acts.
             let mut d: Vec<Dep> = (0..l.n_x()).map(Dep::State).collect();
             d.extend((0..l.n_inputs()).map(Dep::Input));
-            d.extend((l.p_gravity()..l.p_gravity() + 3).map(Dep::Parameter));
+            if self.has_gravity() {
+                d.extend((l.p_gravity()..l.p_gravity() + 3).map(Dep::Parameter));
+            }
             d
         } else {
             // ż: the thermal states and the patch inputs (the heat equation is linear and
@@ -906,9 +914,10 @@ fn variable_table(l: &Layout, nominals: &[f64], rb: &ReducedBody, gravity_on: bo
             Slot::Parameter(i),
         );
     }
+    // Gravity only where it acts: a body reduced without the gravity effect has no weight
+    // term, so a `g` there would be a parameter that changes nothing.
     let g = [0.0, 0.0, -9.81];
-    let g_note = if gravity_on { "" } else { " (ignored: the body was reduced without the gravity effect)" };
-    for i in 0..3 {
+    for i in (0..3).filter(|_| gravity_on) {
         push(
             &mut vars,
             idx("g", i),
@@ -917,7 +926,7 @@ fn variable_table(l: &Layout, nominals: &[f64], rb: &ReducedBody, gravity_on: bo
             Some(Initial::Exact),
             Some(g[i]),
             None,
-            format!("gravity, global axis {}{g_note}", i + 1),
+            format!("gravitational acceleration, global axis {}", i + 1),
             Some("m/s2"),
             Slot::Parameter(l.p_gravity() + i),
         );

@@ -218,12 +218,11 @@ pub fn loop_start(scene: &Scene, rb: &ReducedBody, model: &SceneModel) -> Result
     for (i, z) in solver0.first_order_states_of(ROD).iter().enumerate() {
         v.push((format!("z0[{}]", i + 1), *z));
     }
-    let g = match (rb.effects.gravity, scene.loads.gravity) {
-        (true, Some(g)) => g,
-        _ => [0.0; 3],
-    };
-    for (i, gi) in g.iter().enumerate() {
-        v.push((format!("g[{}]", i + 1), *gi));
+    // The FMU has `g` only when the body was reduced with gravity.
+    if rb.effects.gravity {
+        for (i, gi) in scene.loads.gravity.unwrap_or_default().iter().enumerate() {
+            v.push((format!("g[{}]", i + 1), *gi));
+        }
     }
     let slider = solver0.config(SLIDER);
     let axis = c0.rot * Vector3::y();

@@ -50,7 +50,7 @@ def test_get_before_initialization_then_reset(md, unzipped, vr):
         (lambda f, vr: f.setReal([vr["marker[1].force[1]"]], [math.inf]), "not a finite number"),
         (lambda f, vr: f.setReal([vr["R[1]"]], [1.0]), "not settable"),
         (lambda f, vr: f.setReal([vr["der(R[1])"]], [1.0]), "not settable"),
-        (lambda f, vr: f.setReal([vr["g[3]"]], [0.0]), "fixed parameter"),
+        (lambda f, vr: f.setReal([vr["solver.step"]], [1e-4]), "fixed parameter"),
         (lambda f, vr: f.getInteger([0]), "no Integer variables"),
         (lambda f, vr: f.setString([0], ["x"]), "no String variables"),
         (lambda f, vr: f.enterInitializationMode(), "illegal call sequence"),
