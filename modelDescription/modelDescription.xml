@@ -1,20 +1,20 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{cee476fe-fa65-8fb6-2c74-3822fffa9aac}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" generationTool="thermoflex 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="slider_crank_heated" guid="{8cb2d354-8cfa-dba1-3f70-214b2fc219a2}" description="thermoflex body slider_crank_heated: 14 structural coordinates, 14 thermal states, 2 interfaces, 3 thermal patches, 55 continuous states" author="The thermoflex developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="thermoflex 0.1.0" generationDateAndTime="2026-12-24T05:04:01Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="thermoflex" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <CoSimulation modelIdentifier="thermoflex" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="1"><BaseUnit/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
-    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/><DisplayUnit name="mm" factor="1000"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
-    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
-    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/><DisplayUnit name="deg/s2" factor="57.29577951308232"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
-    <Unit name="K"><BaseUnit K="1"/></Unit>
+    <Unit name="K"><BaseUnit K="1"/><DisplayUnit name="degC" factor="1" offset="-273.15"/></Unit>
     <Unit name="W/m2"><BaseUnit kg="1" s="-3"/></Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -25,15 +25,15 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="R[1]" valueReference="0" description="frame origin R, global axis 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m" nominal="0.1"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="R[2]" valueReference="1" description="frame origin R, global axis 2" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m" nominal="0.1"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="R[3]" valueReference="2" description="frame origin R, global axis 3" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m" nominal="0.1"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="theta[1]" valueReference="3" description="Euler parameter θ_0 (θ_0 scalar), body → global" causality="local" variability="continuous" initial="calculated">
@@ -121,15 +121,15 @@
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="omega[1]" valueReference="24" description="angular velocity ω̄, body axis 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" nominal="100"/>
+      <Real unit="rad/s" displayUnit="deg/s" nominal="100"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="omega[2]" valueReference="25" description="angular velocity ω̄, body axis 2" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" nominal="100"/>
+      <Real unit="rad/s" displayUnit="deg/s" nominal="100"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="omega[3]" valueReference="26" description="angular velocity ω̄, body axis 3" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" nominal="100"/>
+      <Real unit="rad/s" displayUnit="deg/s" nominal="100"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="p_f_dot[1]" valueReference="27" description="structural velocity ṗ_f,1" causality="local" variability="continuous" initial="calculated">
@@ -341,15 +341,15 @@
     </ScalarVariable>
     <!-- index 80 -->
     <ScalarVariable name="der(omega[1])" valueReference="79" description="derivative of angular velocity ω̄, body axis 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="25"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="25"/>
     </ScalarVariable>
     <!-- index 81 -->
     <ScalarVariable name="der(omega[2])" valueReference="80" description="derivative of angular velocity ω̄, body axis 2" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="26"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="26"/>
     </ScalarVariable>
     <!-- index 82 -->
     <ScalarVariable name="der(omega[3])" valueReference="81" description="derivative of angular velocity ω̄, body axis 3" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="27"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="27"/>
     </ScalarVariable>
     <!-- index 83 -->
     <ScalarVariable name="der(p_f_dot[1])" valueReference="82" description="derivative of structural velocity ṗ_f,1" causality="local" variability="continuous" initial="calculated">
@@ -465,15 +465,15 @@
     </ScalarVariable>
     <!-- index 111 -->
     <ScalarVariable name="R0[1]" valueReference="110" description="initial frame origin R, global axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" displayUnit="mm" start="0"/>
     </ScalarVariable>
     <!-- index 112 -->
     <ScalarVariable name="R0[2]" valueReference="111" description="initial frame origin R, global axis 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" displayUnit="mm" start="0"/>
     </ScalarVariable>
     <!-- index 113 -->
     <ScalarVariable name="R0[3]" valueReference="112" description="initial frame origin R, global axis 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" displayUnit="mm" start="0"/>
     </ScalarVariable>
     <!-- index 114 -->
     <ScalarVariable name="theta0[1]" valueReference="113" description="initial Euler parameter θ_0 (θ_0 scalar), body → global" causality="parameter" variability="fixed" initial="exact">
@@ -561,15 +561,15 @@
     </ScalarVariable>
     <!-- index 135 -->
     <ScalarVariable name="omega0[1]" valueReference="134" description="initial angular velocity ω̄, body axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 136 -->
     <ScalarVariable name="omega0[2]" valueReference="135" description="initial angular velocity ω̄, body axis 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 137 -->
     <ScalarVariable name="omega0[3]" valueReference="136" description="initial angular velocity ω̄, body axis 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 138 -->
     <ScalarVariable name="p_f_dot0[1]" valueReference="137" description="initial structural velocity ṗ_f,1" causality="parameter" variability="fixed" initial="exact">
@@ -684,289 +684,277 @@
       <Real unit="1" start="0"/>
     </ScalarVariable>
     <!-- index 166 -->
-    <ScalarVariable name="g[1]" valueReference="165" description="gravity, global axis 1 (ignored: the body was reduced without the gravity effect)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0"/>
-    </ScalarVariable>
-    <!-- index 167 -->
-    <ScalarVariable name="g[2]" valueReference="166" description="gravity, global axis 2 (ignored: the body was reduced without the gravity effect)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0"/>
-    </ScalarVariable>
-    <!-- index 168 -->
-    <ScalarVariable name="g[3]" valueReference="167" description="gravity, global axis 3 (ignored: the body was reduced without the gravity effect)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="-9.81"/>
-    </ScalarVariable>
-    <!-- index 169 -->
-    <ScalarVariable name="solver.step" valueReference="168" description="Co-Simulation: internal step of the implicit integrator (SDIRK2), s" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.step" valueReference="165" description="Co-Simulation: internal step of the implicit integrator (SDIRK2), s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
-    <!-- index 170 -->
-    <ScalarVariable name="marker[1].force[1]" valueReference="169" description="force on marker 1, global axis 1" causality="input" variability="continuous">
+    <!-- index 167 -->
+    <ScalarVariable name="marker[1].force[1]" valueReference="166" description="force on marker 1, global axis 1" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 168 -->
+    <ScalarVariable name="marker[1].force[2]" valueReference="167" description="force on marker 1, global axis 2" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 169 -->
+    <ScalarVariable name="marker[1].force[3]" valueReference="168" description="force on marker 1, global axis 3" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 170 -->
+    <ScalarVariable name="marker[1].moment[1]" valueReference="169" description="moment on marker 1, global axis 1" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 171 -->
-    <ScalarVariable name="marker[1].force[2]" valueReference="170" description="force on marker 1, global axis 2" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="marker[1].moment[2]" valueReference="170" description="moment on marker 1, global axis 2" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 172 -->
-    <ScalarVariable name="marker[1].force[3]" valueReference="171" description="force on marker 1, global axis 3" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="marker[1].moment[3]" valueReference="171" description="moment on marker 1, global axis 3" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 173 -->
-    <ScalarVariable name="marker[1].moment[1]" valueReference="172" description="moment on marker 1, global axis 1" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="marker[2].force[1]" valueReference="172" description="force on marker 2, global axis 1" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- index 174 -->
-    <ScalarVariable name="marker[1].moment[2]" valueReference="173" description="moment on marker 1, global axis 2" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="marker[2].force[2]" valueReference="173" description="force on marker 2, global axis 2" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- index 175 -->
-    <ScalarVariable name="marker[1].moment[3]" valueReference="174" description="moment on marker 1, global axis 3" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="marker[2].force[3]" valueReference="174" description="force on marker 2, global axis 3" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- index 176 -->
-    <ScalarVariable name="marker[2].force[1]" valueReference="175" description="force on marker 2, global axis 1" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="marker[2].moment[1]" valueReference="175" description="moment on marker 2, global axis 1" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 177 -->
-    <ScalarVariable name="marker[2].force[2]" valueReference="176" description="force on marker 2, global axis 2" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="marker[2].moment[2]" valueReference="176" description="moment on marker 2, global axis 2" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 178 -->
-    <ScalarVariable name="marker[2].force[3]" valueReference="177" description="force on marker 2, global axis 3" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="marker[2].moment[3]" valueReference="177" description="moment on marker 2, global axis 3" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 179 -->
-    <ScalarVariable name="marker[2].moment[1]" valueReference="178" description="moment on marker 2, global axis 1" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="patch.hot_band.temperature" valueReference="178" description="prescribed temperature of patch `hot_band` (absolute)" causality="input" variability="continuous">
+      <Real unit="K" displayUnit="degC" start="293.15"/>
     </ScalarVariable>
     <!-- index 180 -->
-    <ScalarVariable name="marker[2].moment[2]" valueReference="179" description="moment on marker 2, global axis 2" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="patch.air_left.ambient" valueReference="179" description="ambient temperature of the convection on patch `air_left` (absolute)" causality="input" variability="continuous">
+      <Real unit="K" displayUnit="degC" start="293.15"/>
     </ScalarVariable>
     <!-- index 181 -->
-    <ScalarVariable name="marker[2].moment[3]" valueReference="180" description="moment on marker 2, global axis 3" causality="input" variability="continuous">
-      <Real unit="N.m" start="0"/>
+    <ScalarVariable name="patch.air_right.ambient" valueReference="180" description="ambient temperature of the convection on patch `air_right` (absolute)" causality="input" variability="continuous">
+      <Real unit="K" displayUnit="degC" start="293.15"/>
     </ScalarVariable>
     <!-- index 182 -->
-    <ScalarVariable name="patch.hot_band.temperature" valueReference="181" description="prescribed temperature of patch `hot_band` (absolute)" causality="input" variability="continuous">
-      <Real unit="K" start="293.15"/>
+    <ScalarVariable name="marker[1].position[1]" valueReference="181" description="position of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 183 -->
-    <ScalarVariable name="patch.air_left.ambient" valueReference="182" description="ambient temperature of the convection on patch `air_left` (absolute)" causality="input" variability="continuous">
-      <Real unit="K" start="293.15"/>
+    <ScalarVariable name="marker[1].position[2]" valueReference="182" description="position of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 184 -->
-    <ScalarVariable name="patch.air_right.ambient" valueReference="183" description="ambient temperature of the convection on patch `air_right` (absolute)" causality="input" variability="continuous">
-      <Real unit="K" start="293.15"/>
+    <ScalarVariable name="marker[1].position[3]" valueReference="183" description="position of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 185 -->
-    <ScalarVariable name="marker[1].position[1]" valueReference="184" description="position of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[1].velocity[1]" valueReference="184" description="velocity of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 186 -->
-    <ScalarVariable name="marker[1].position[2]" valueReference="185" description="position of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[1].velocity[2]" valueReference="185" description="velocity of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 187 -->
-    <ScalarVariable name="marker[1].position[3]" valueReference="186" description="position of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[1].velocity[3]" valueReference="186" description="velocity of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 188 -->
-    <ScalarVariable name="marker[1].velocity[1]" valueReference="187" description="velocity of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[1].rotation[1,1]" valueReference="187" description="rotation matrix marker 1 → global, row 1 column 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 189 -->
-    <ScalarVariable name="marker[1].velocity[2]" valueReference="188" description="velocity of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[1].rotation[1,2]" valueReference="188" description="rotation matrix marker 1 → global, row 1 column 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 190 -->
-    <ScalarVariable name="marker[1].velocity[3]" valueReference="189" description="velocity of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[1].rotation[1,3]" valueReference="189" description="rotation matrix marker 1 → global, row 1 column 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 191 -->
-    <ScalarVariable name="marker[1].rotation[1,1]" valueReference="190" description="rotation matrix marker 1 → global, row 1 column 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[2,1]" valueReference="190" description="rotation matrix marker 1 → global, row 2 column 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 192 -->
-    <ScalarVariable name="marker[1].rotation[1,2]" valueReference="191" description="rotation matrix marker 1 → global, row 1 column 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[2,2]" valueReference="191" description="rotation matrix marker 1 → global, row 2 column 2" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 193 -->
-    <ScalarVariable name="marker[1].rotation[1,3]" valueReference="192" description="rotation matrix marker 1 → global, row 1 column 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[2,3]" valueReference="192" description="rotation matrix marker 1 → global, row 2 column 3" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 194 -->
-    <ScalarVariable name="marker[1].rotation[2,1]" valueReference="193" description="rotation matrix marker 1 → global, row 2 column 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[3,1]" valueReference="193" description="rotation matrix marker 1 → global, row 3 column 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 195 -->
-    <ScalarVariable name="marker[1].rotation[2,2]" valueReference="194" description="rotation matrix marker 1 → global, row 2 column 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[3,2]" valueReference="194" description="rotation matrix marker 1 → global, row 3 column 2" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 196 -->
-    <ScalarVariable name="marker[1].rotation[2,3]" valueReference="195" description="rotation matrix marker 1 → global, row 2 column 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[1].rotation[3,3]" valueReference="195" description="rotation matrix marker 1 → global, row 3 column 3" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 197 -->
-    <ScalarVariable name="marker[1].rotation[3,1]" valueReference="196" description="rotation matrix marker 1 → global, row 3 column 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[1].angular_velocity[1]" valueReference="196" description="angular velocity of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 198 -->
-    <ScalarVariable name="marker[1].rotation[3,2]" valueReference="197" description="rotation matrix marker 1 → global, row 3 column 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[1].angular_velocity[2]" valueReference="197" description="angular velocity of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 199 -->
-    <ScalarVariable name="marker[1].rotation[3,3]" valueReference="198" description="rotation matrix marker 1 → global, row 3 column 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[1].angular_velocity[3]" valueReference="198" description="angular velocity of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 200 -->
-    <ScalarVariable name="marker[1].angular_velocity[1]" valueReference="199" description="angular velocity of marker 1, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="marker[2].position[1]" valueReference="199" description="position of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 201 -->
-    <ScalarVariable name="marker[1].angular_velocity[2]" valueReference="200" description="angular velocity of marker 1, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="marker[2].position[2]" valueReference="200" description="position of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 202 -->
-    <ScalarVariable name="marker[1].angular_velocity[3]" valueReference="201" description="angular velocity of marker 1, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="marker[2].position[3]" valueReference="201" description="position of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 203 -->
-    <ScalarVariable name="marker[2].position[1]" valueReference="202" description="position of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[2].velocity[1]" valueReference="202" description="velocity of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 204 -->
-    <ScalarVariable name="marker[2].position[2]" valueReference="203" description="position of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[2].velocity[2]" valueReference="203" description="velocity of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 205 -->
-    <ScalarVariable name="marker[2].position[3]" valueReference="204" description="position of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="marker[2].velocity[3]" valueReference="204" description="velocity of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 206 -->
-    <ScalarVariable name="marker[2].velocity[1]" valueReference="205" description="velocity of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[2].rotation[1,1]" valueReference="205" description="rotation matrix marker 2 → global, row 1 column 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 207 -->
-    <ScalarVariable name="marker[2].velocity[2]" valueReference="206" description="velocity of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[2].rotation[1,2]" valueReference="206" description="rotation matrix marker 2 → global, row 1 column 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 208 -->
-    <ScalarVariable name="marker[2].velocity[3]" valueReference="207" description="velocity of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="marker[2].rotation[1,3]" valueReference="207" description="rotation matrix marker 2 → global, row 1 column 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 209 -->
-    <ScalarVariable name="marker[2].rotation[1,1]" valueReference="208" description="rotation matrix marker 2 → global, row 1 column 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[2,1]" valueReference="208" description="rotation matrix marker 2 → global, row 2 column 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 210 -->
-    <ScalarVariable name="marker[2].rotation[1,2]" valueReference="209" description="rotation matrix marker 2 → global, row 1 column 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[2,2]" valueReference="209" description="rotation matrix marker 2 → global, row 2 column 2" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 211 -->
-    <ScalarVariable name="marker[2].rotation[1,3]" valueReference="210" description="rotation matrix marker 2 → global, row 1 column 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[2,3]" valueReference="210" description="rotation matrix marker 2 → global, row 2 column 3" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 212 -->
-    <ScalarVariable name="marker[2].rotation[2,1]" valueReference="211" description="rotation matrix marker 2 → global, row 2 column 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[3,1]" valueReference="211" description="rotation matrix marker 2 → global, row 3 column 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 213 -->
-    <ScalarVariable name="marker[2].rotation[2,2]" valueReference="212" description="rotation matrix marker 2 → global, row 2 column 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[3,2]" valueReference="212" description="rotation matrix marker 2 → global, row 3 column 2" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 214 -->
-    <ScalarVariable name="marker[2].rotation[2,3]" valueReference="213" description="rotation matrix marker 2 → global, row 2 column 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="marker[2].rotation[3,3]" valueReference="213" description="rotation matrix marker 2 → global, row 3 column 3" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 215 -->
-    <ScalarVariable name="marker[2].rotation[3,1]" valueReference="214" description="rotation matrix marker 2 → global, row 3 column 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[2].angular_velocity[1]" valueReference="214" description="angular velocity of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 216 -->
-    <ScalarVariable name="marker[2].rotation[3,2]" valueReference="215" description="rotation matrix marker 2 → global, row 3 column 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[2].angular_velocity[2]" valueReference="215" description="angular velocity of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 217 -->
-    <ScalarVariable name="marker[2].rotation[3,3]" valueReference="216" description="rotation matrix marker 2 → global, row 3 column 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="1"/>
+    <ScalarVariable name="marker[2].angular_velocity[3]" valueReference="216" description="angular velocity of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 218 -->
-    <ScalarVariable name="marker[2].angular_velocity[1]" valueReference="217" description="angular velocity of marker 2, global axis 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="body.midspan_deflection[1]" valueReference="217" description="mid-span deflection relative to the chord of the first two interfaces, body y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 219 -->
-    <ScalarVariable name="marker[2].angular_velocity[2]" valueReference="218" description="angular velocity of marker 2, global axis 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="body.midspan_deflection[2]" valueReference="218" description="mid-span deflection relative to the chord of the first two interfaces, body z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 220 -->
-    <ScalarVariable name="marker[2].angular_velocity[3]" valueReference="219" description="angular velocity of marker 2, global axis 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="body.elongation" valueReference="219" description="change of the distance between the first two interfaces" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 221 -->
-    <ScalarVariable name="body.midspan_deflection[1]" valueReference="220" description="mid-span deflection relative to the chord of the first two interfaces, body y" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="body.T_max" valueReference="220" description="maximum nodal temperature" causality="output" variability="continuous" initial="calculated">
+      <Real unit="K" displayUnit="degC"/>
     </ScalarVariable>
     <!-- index 222 -->
-    <ScalarVariable name="body.midspan_deflection[2]" valueReference="221" description="mid-span deflection relative to the chord of the first two interfaces, body z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 223 -->
-    <ScalarVariable name="body.elongation" valueReference="222" description="change of the distance between the first two interfaces" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 224 -->
-    <ScalarVariable name="body.T_max" valueReference="223" description="maximum nodal temperature" causality="output" variability="continuous" initial="calculated">
-      <Real unit="K"/>
-    </ScalarVariable>
-    <!-- index 225 -->
-    <ScalarVariable name="body.T_mean" valueReference="224" description="heat-capacity-weighted mean temperature" causality="output" variability="continuous" initial="calculated">
-      <Real unit="K"/>
+    <ScalarVariable name="body.T_mean" valueReference="221" description="heat-capacity-weighted mean temperature" causality="output" variability="continuous" initial="calculated">
+      <Real unit="K" displayUnit="degC"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="185" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="186" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="187" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="188" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="189" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="190" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="191" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="192" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="193" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="194" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="195" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="196" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="197" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="198" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="199" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="200" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="201" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="202" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="203" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="204" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="205" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="206" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="207" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="208" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="209" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="210" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="211" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="212" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="213" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="214" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="215" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="216" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="217" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="218" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="219" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="220" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="221" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="222" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="223" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="224" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
-      <Unknown index="225" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182"/>
+      <Unknown index="182" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="183" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="184" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="185" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="186" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="187" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="188" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="189" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="190" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="191" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="192" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="193" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="194" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="195" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="196" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="197" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="198" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="199" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="200" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="201" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="202" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="203" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="204" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="205" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="206" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="207" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="208" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="209" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="210" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="211" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="212" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="213" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="214" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="215" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="216" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="217" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="218" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="219" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="220" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="221" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
+      <Unknown index="222" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179"/>
     </Outputs>
     <Derivatives>
       <Unknown index="56" dependencies="22"/>
@@ -990,40 +978,40 @@
       <Unknown index="74" dependencies="39"/>
       <Unknown index="75" dependencies="40"/>
       <Unknown index="76" dependencies="41"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="97" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="98" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="99" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="100" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="101" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="102" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="103" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="104" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="105" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="106" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="107" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="108" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="109" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
-      <Unknown index="110" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 182 183 184"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="97" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="98" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="99" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="100" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="101" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="102" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="103" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="104" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="105" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="106" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="107" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="108" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="109" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
+      <Unknown index="110" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 179 180 181"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="1" dependencies="111"/>
@@ -1102,81 +1090,81 @@
       <Unknown index="74" dependencies="149"/>
       <Unknown index="75" dependencies="150"/>
       <Unknown index="76" dependencies="151"/>
-      <Unknown index="77" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="78" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="79" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="80" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="81" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="82" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="83" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="84" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="85" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="86" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="87" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="88" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="89" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="90" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="91" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="92" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="93" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="94" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="95" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="96" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 166 167 168 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="97" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="98" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="99" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="100" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="101" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="102" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="103" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="104" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="105" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="106" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="107" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="108" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="109" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="110" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182 183 184"/>
-      <Unknown index="185" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="186" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="187" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="188" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="189" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="190" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="191" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="192" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="193" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="194" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="195" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="196" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="197" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="198" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="199" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="200" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="201" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="202" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="203" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="204" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="205" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="206" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="207" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="208" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="209" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="210" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="211" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="212" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="213" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="214" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="215" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="216" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="217" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="218" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="219" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="220" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="221" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="222" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="223" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="224" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
-      <Unknown index="225" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 182"/>
+      <Unknown index="77" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="78" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="79" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="80" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="81" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="82" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="83" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="84" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="85" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="86" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="87" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="88" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="89" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="90" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="91" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="92" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="93" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="94" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="95" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="96" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="97" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="98" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="99" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="100" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="101" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="102" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="103" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="104" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="105" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="106" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="107" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="108" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="109" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="110" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179 180 181"/>
+      <Unknown index="182" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="183" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="184" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="185" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="186" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="187" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="188" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="189" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="190" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="191" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="192" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="193" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="194" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="195" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="196" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="197" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="198" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="199" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="200" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="201" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="202" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="203" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="204" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="205" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="206" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="207" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="208" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="209" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="210" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="211" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="212" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="213" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="214" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="215" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="216" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="217" dependencies="111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="218" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="219" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="220" dependencies="118 119 120 121 122 123 124 125 126 127 128 129 130 131 152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="221" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
+      <Unknown index="222" dependencies="152 153 154 155 156 157 158 159 160 161 162 163 164 165 179"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

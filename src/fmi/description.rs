@@ -25,6 +25,71 @@ const UNITS: &[(&str, [i32; 5])] = &[
     ("W/m2", [1, 0, -3, 0, 0]),
 ];
 
+/// Display units offered for a unit (FMI `DisplayUnit`: display value = factor · value +
+/// offset) and set as the `displayUnit` of its variables: millimetres for lengths and
+/// displacements, degrees Celsius for temperatures, degrees for angular rates (the model has
+/// no angle variable: orientation is Euler parameters and a rotation matrix).
+pub const DISPLAY_UNITS: &[(&str, &str, f64, f64)] = &[
+    ("m", "mm", 1e3, 0.0),
+    ("K", "degC", 1.0, -273.15),
+    ("rad/s", "deg/s", 180.0 / std::f64::consts::PI, 0.0),
+    ("rad/s2", "deg/s2", 180.0 / std::f64::consts::PI, 0.0),
+];
+
+/// The display unit of variables in `unit`, if it has one.
+pub fn display_unit(unit: &str) -> Option<&'static str> {
+    DISPLAY_UNITS.iter().find(|d| d.0 == unit).map(|d| d.1)
+}
+
+/// The `unit` and `displayUnit` attributes (with their leading spaces) of a variable.
+fn unit_attributes(unit: Option<&str>) -> String {
+    let Some(u) = unit else { return String::new() };
+    match display_unit(u) {
+        Some(d) => format!(r#" unit="{}" displayUnit="{}""#, escape(u), escape(d)),
+        None => format!(r#" unit="{}""#, escape(u)),
+    }
+}
+
+/// The attributes both versions put on `fmiModelDescription` after the model's own: the
+/// crate's authors, version and licence, the generating tool and `generationDateAndTime`.
+fn provenance() -> String {
+    format!(
+        r#"author="{}" version="{}" license="{}" generationTool="thermoflex {}" generationDateAndTime="{}""#,
+        escape(env!("CARGO_PKG_AUTHORS")),
+        env!("CARGO_PKG_VERSION"),
+        escape(env!("CARGO_PKG_LICENSE")),
+        env!("CARGO_PKG_VERSION"),
+        generation_date_and_time()
+    )
+}
+
+/// `generationDateAndTime`: now, UTC, ISO 8601 to the second (`2026-12-24T05:00:00Z`), or
+/// the time `SOURCE_DATE_EPOCH` gives (seconds since 1970, the reproducible-builds
+/// convention), so that a packaging run can be made byte-identical to another.
+pub fn generation_date_and_time() -> String {
+    let from_env = std::env::var("SOURCE_DATE_EPOCH").ok().and_then(|s| s.trim().parse::<i64>().ok());
+    let secs = from_env.unwrap_or_else(|| {
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs() as i64)
+    });
+    iso8601_utc(secs)
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as an ISO 8601 UTC date and time (proleptic
+/// Gregorian calendar; the days-to-civil conversion of H. Hinnant's date algorithms).
+pub fn iso8601_utc(secs: i64) -> String {
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
 /// Escape text for an XML attribute value.
 pub fn escape(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
@@ -62,11 +127,11 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="thermoflex {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" {} variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         escape(name),
         escape(guid),
         escape(description),
-        env!("CARGO_PKG_VERSION")
+        provenance()
     );
     let caps = r#"canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canNotUseMemoryManagementFunctions="true""#;
     let _ = writeln!(
@@ -89,10 +154,7 @@ pub fn model_description(model: &Model, guid: &str, name: &str, description: &st
             v.value_reference,
             escape(&v.description)
         );
-        let mut attrs = String::new();
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, escape(u));
-        }
+        let mut attrs = unit_attributes(v.unit);
         if let Some(s) = v.start {
             let _ = write!(attrs, r#" start="{}""#, real(s));
         }
@@ -148,7 +210,15 @@ fn common_elements(w: &mut String, model: &Model) {
                 let _ = write!(attrs, r#" {k}="{e}""#);
             }
         }
-        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#, escape(u));
+        let display: String = DISPLAY_UNITS
+            .iter()
+            .filter(|d| d.0 == *u)
+            .map(|(_, d, factor, offset)| {
+                let offset = if *offset == 0.0 { String::new() } else { format!(r#" offset="{}""#, real(*offset)) };
+                format!(r#"<DisplayUnit name="{}" factor="{}"{offset}/>"#, escape(d), real(*factor))
+            })
+            .collect();
+        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{attrs}/>{display}</Unit>"#, escape(u));
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
     let _ = writeln!(w, "  <LogCategories>");
@@ -255,11 +325,11 @@ pub fn model_description_3(model: &Model, token: &str, name: &str, description: 
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" generationTool="thermoflex {}" variableNamingConvention="structured">"#,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" {} variableNamingConvention="structured">"#,
         escape(name),
         escape(token),
         escape(description),
-        env!("CARGO_PKG_VERSION")
+        provenance()
     );
     let caps = r#"canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="true""#;
     let _ = writeln!(w, r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" {caps}/>"#);
@@ -286,9 +356,7 @@ pub fn model_description_3(model: &Model, token: &str, name: &str, description: 
             variability(v),
             initial(v)
         );
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, escape(u));
-        }
+        attrs.push_str(&unit_attributes(v.unit));
         if v.start.is_some() {
             let starts: Vec<String> = elems.iter().map(|e| real(e.start.unwrap_or(0.0))).collect();
             let _ = write!(attrs, r#" start="{}""#, starts.join(" "));
@@ -348,7 +416,7 @@ pub fn model_description_3(model: &Model, token: &str, name: &str, description: 
 
 /// The description of an array: what its elements' descriptions have in common (they differ
 /// only in the element index, e.g. "frame origin R, global axis 1/2/3").
-fn array_description(elems: &[Variable]) -> String {
+pub(crate) fn array_description(elems: &[Variable]) -> String {
     let first = &elems[0].description;
     if elems.len() == 1 {
         return first.clone();
