@@ -32,6 +32,7 @@ mod fmi3_abi;
 mod fmi_abi;
 mod fmi_c_example;
 mod fmi_core;
+mod fmi_documentation;
 mod fmi_header;
 mod fmi_model_description;
 mod gmsh_import;

@@ -9,6 +9,8 @@
 //! * [`fmi3`] — the exported `fmi3…` functions;
 //! * [`arrays`] — the FMI 3 array view of the variable table;
 //! * [`description`] — `modelDescription.xml` (FMI 2.0 or 3.0) from the variable table;
+//! * [`documentation`] — the FMU's `documentation/index.html` from the same table, with the
+//!   model's fastest eigenvalues;
 //! * [`resources`] — the reduced-body file an FMU carries and the GUID derived from it;
 //! * [`package`] — writes the `.fmu` zip;
 //! * [`host`] — a host that loads an FMU library and drives it (used by `thermoflex check`).
@@ -16,6 +18,7 @@
 pub mod arrays;
 pub mod core;
 pub mod description;
+pub mod documentation;
 pub mod fmi2;
 pub mod fmi3;
 pub mod host;

@@ -1,11 +1,11 @@
 //! Writes a standard `.fmu` archive, FMI 2.0 or FMI 3.0: `modelDescription.xml`, the library
 //! (`binaries/linux64/thermoflex.so` for FMI 2, `binaries/x86_64-linux/thermoflex.so` for
 //! FMI 3; the one library exports both function sets), `resources/` (the reduced body file)
-//! and a short `documentation/index.html`.
+//! and `documentation/index.html` ([`super::documentation`]).
 
 use super::core::Model;
-use super::description::{escape, model_description, model_description_3};
-use super::{FmiError, FmiVersion, MODEL_IDENTIFIER, resources};
+use super::description::{model_description, model_description_3};
+use super::{FmiError, FmiVersion, MODEL_IDENTIFIER, documentation, resources};
 use crate::reduction::{ReducedBody, file};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -58,7 +58,7 @@ pub fn model_description_of(body: &ReducedBody, name: &str, version: FmiVersion)
     Ok(describe(body, &res, name, version)?.0)
 }
 
-/// Model description and documentation summary for `body` with resources `res`.
+/// Model description and documentation for `body` with resources `res`.
 fn describe(
     body: &ReducedBody,
     res: &[(String, Vec<u8>)],
@@ -80,7 +80,14 @@ fn describe(
         FmiVersion::V2 => model_description(&model, &guid, name, &summary),
         FmiVersion::V3 => model_description_3(&model, &guid, name, &summary),
     };
-    Ok((xml, summary))
+    let doc = documentation::documentation(&model, body, name, &summary, version).map_err(FmiError::Body)?;
+    Ok((xml, doc))
+}
+
+/// The `documentation/index.html` of the FMU [`package_body`] writes for `body`.
+pub fn documentation_of(body: &ReducedBody, name: &str, version: FmiVersion) -> Result<String, FmiError> {
+    let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
+    Ok(describe(body, &res, name, version)?.1)
 }
 
 fn write_fmu(
@@ -91,7 +98,7 @@ fn write_fmu(
     out: &Path,
     version: FmiVersion,
 ) -> Result<String, FmiError> {
-    let (xml, summary) = describe(body, res, name, version)?;
+    let (xml, doc) = describe(body, res, name, version)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
@@ -102,7 +109,6 @@ fn write_fmu(
         ("modelDescription.xml".into(), xml.as_bytes()),
         (format!("binaries/{}/{MODEL_IDENTIFIER}.so", version.platform()), &lib),
     ];
-    let doc = documentation(name, &summary, version);
     files.push(("documentation/index.html".into(), doc.as_bytes()));
     for (file, bytes) in res {
         files.push((format!("resources/{file}"), bytes));
@@ -170,21 +176,5 @@ pub fn library_not_found(alternative: &str) -> String {
     format!(
         "lib{MODEL_IDENTIFIER}.so (the FMU's library) was not found; looked for {searched}. Build it with \
          `cargo build --release` (`cargo build` for a debug executable), or {alternative}"
-    )
-}
-
-fn documentation(name: &str, summary: &str, version: FmiVersion) -> String {
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{n}</title></head><body>\n<h1>{n}</h1>\n<p>{s}.</p>\n\
-<p>A thermoflex FMU (FMI {v}, Model Exchange and Co-Simulation): a free body in the floating frame of reference. \
-States: frame position <code>R</code>, Euler parameters <code>theta</code>, structural coordinates <code>p_f</code>, their velocities, and the thermal states <code>z</code>. \
-Inputs: force and moment (global axes) at each marker; per thermal patch its prescribed temperature, heat flux or ambient temperature (absolute K, W/m2). \
-Outputs: position, velocity, rotation matrix and angular velocity of each marker, the mid-span deflection, the elongation, the maximum and mean temperature; \
-no output depends on a force or moment input (no direct feedthrough); through thermal expansion they depend on the prescribed patch temperatures. Parameters: initial state (<code>R0</code>, <code>theta0</code>, …), gravity <code>g</code>, \
-and the Co-Simulation internal step <code>solver.step</code> (2-stage L-stable SDIRK, the last internal step shortened to land on the communication point).</p>\n\
-</body></html>\n",
-        n = escape(name),
-        s = escape(summary),
-        v = version.number()
     )
 }
