@@ -2,11 +2,11 @@
 function and the state, never a crash; the instance recovers through fmi2Reset."""
 
 import math
-from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
+from ctypes import POINTER, addressof, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Error, fmi2OK
+from fmpy.fmi2 import FMU2Slave, fmi2Error, fmi2OK
 
 from fmu_host import initialize, open_fmu
 
@@ -173,4 +173,74 @@ def test_directional_derivative(md, unzipped, vr):
     ins = [v.valueReference for v in md.modelVariables if v.causality == "input" and (".force[" in v.name or ".moment[" in v.name)]
     for i in ins:
         assert all(x == 0.0 for x in fmu.getDirectionalDerivative(outs, [i], [1.0]))
+    fmu.freeInstance()
+
+
+def test_freed_and_foreign_handles_are_refused(md, unzipped, vr):
+    """A freed instance (freed twice) and a foreign pointer get fmi2Error and are not
+    touched; the library decides from its registry of live instances, not the memory."""
+    fmu, cb = open_fmu(md, unzipped, "ME")
+    initialize(fmu, cb)
+    handle = fmu.component
+    get_real = raw(fmu, "fmi2GetReal", [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_double)])
+    free_instance = raw(fmu, "fmi2FreeInstance", [c_void_p], None)
+    ref, value = c_uint(vr["R[1]"]), c_double(-1.0)
+    assert get_real(handle, byref(ref), 1, byref(value)) == fmi2OK and value.value == 0.0
+    free_instance(handle)
+    free_instance(handle)
+    value.value = -1.0
+    assert get_real(handle, byref(ref), 1, byref(value)) == fmi2Error and value.value == -1.0
+    foreign = c_int(42)
+    assert get_real(addressof(foreign), byref(ref), 1, byref(value)) == fmi2Error
+    free_instance(addressof(foreign))
+    assert foreign.value == 42
+    fmu.freeInstance()  # fmpy frees the handle a third time, then unloads the library
+
+
+@pytest.mark.parametrize(
+    "name, value, expected",
+    [
+        ("solver.step", -1e-3, "must be positive"),
+        ("solver.step", 0.0, "must be positive"),
+        ("R0[1]", math.nan, "not a finite number"),
+        ("marker[1].force[2]", -math.inf, "not a finite number"),
+    ],
+)
+def test_out_of_range_values_are_refused_before_initialization(md, unzipped, vr, name, value, expected):
+    fmu, cb = open_fmu(md, unzipped, "CS")
+    fmu.instantiate(callbacks=cb.struct)
+    with pytest.raises(FMICallException):
+        fmu.setReal([vr[name]], [value])
+    assert "fmi2SetReal" in cb.last() and expected in cb.last(), cb.messages
+    fmu.freeInstance()
+
+
+def test_zero_orientation_is_refused_at_initialization(md, unzipped, vr):
+    fmu, cb = open_fmu(md, unzipped, "ME")
+    fmu.instantiate(callbacks=cb.struct)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.setReal([vr[f"theta0[{i}]"] for i in (1, 2, 3, 4)], [0.0] * 4)
+    with pytest.raises(FMICallException):
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+    assert "theta0" in cb.last(), cb.messages
+    fmu.freeInstance()
+
+
+def test_co_simulation_calls_in_the_wrong_state(md, unzipped, vr):
+    fmu, cb = open_fmu(md, unzipped, "CS")
+    assert isinstance(fmu, FMU2Slave)
+    fmu.instantiate(callbacks=cb.struct)
+    with pytest.raises(FMICallException):
+        fmu.doStep(0.0, 0.01)
+    assert "fmi2DoStep" in cb.last() and "Instantiated" in cb.last()
+    fmu.reset()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(0.0, 0.01)
+    fmu.terminate()
+    with pytest.raises(FMICallException):
+        fmu.doStep(0.01, 0.01)
+    assert "fmi2DoStep" in cb.last() and "Terminated" in cb.last()
     fmu.freeInstance()

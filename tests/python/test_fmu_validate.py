@@ -36,3 +36,20 @@ def test_no_direct_feedthrough(md):
     for o in md.outputs:
         assert o.dependencies is not None
         assert not any(d.name in inputs for d in o.dependencies), o.variable.name
+
+
+def test_metadata_display_units_and_no_gravity(md):
+    """Provenance attributes, display units per unit, and no g for a rod reduced without
+    gravity (the default scene has no loads.gravity)."""
+    import re
+
+    assert md.author and md.license and md.version
+    assert re.fullmatch(r"\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z", md.generationDateAndTime)
+    display = {u.name: {d.name: (d.factor, d.offset) for d in u.displayUnits} for u in md.unitDefinitions}
+    assert display["m"] == {"mm": (1000.0, 0.0)}
+    assert display["K"] == {"degC": (1.0, -273.15)}
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["R[1]"].displayUnit == "mm"
+    assert by_name["body.T_max"].displayUnit == "degC"
+    assert by_name["omega[1]"].displayUnit == "deg/s"
+    assert not any(name.startswith("g[") for name in by_name)
