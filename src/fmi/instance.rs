@@ -255,11 +255,11 @@ pub(crate) fn free(c: *mut c_void, version: Version) {
         ));
         return;
     }
-    inst.log_call(&format!("{}FreeInstance", version.prefix()));
     if INSTANCES.remove(c) {
         let _ = catch_unwind(AssertUnwindSafe(|| {
+            inst.log_call(&format!("{}FreeInstance", version.prefix()));
             // SAFETY: the handle came from Box::into_raw in `instantiate` and was live until
-            // the line above unregistered it.
+            // `remove` unregistered it just now.
             drop(unsafe { Box::from_raw(c as *mut Instance) });
         }));
     }
