@@ -35,8 +35,12 @@ struct Fixture {
 
 impl Fixture {
     fn new(tag: &str) -> Fixture {
+        Fixture::with_body(tag, fmi_common::default_body())
+    }
+    fn with_body(tag: &str, body: &thermoflex::reduction::ReducedBody) -> Fixture {
         let dir = std::env::temp_dir().join(format!("thermoflex-abi-{tag}-{}", std::process::id()));
-        fmi_common::write_default_resources(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        thermoflex::fmi::resources::write_body(&dir, body).unwrap();
         let guid = CString::new(guid(&dir).unwrap()).unwrap();
         let uri = CString::new(format!("file://{}", dir.display()).replace(' ', "%20")).unwrap();
         Fixture { dir, guid, uri }
@@ -202,6 +206,105 @@ fn bad_arguments_are_errors() {
         assert!(c.is_null());
         let m = log.lock().unwrap().last().cloned().unwrap_or_default();
         assert!(m.contains("fmi2Instantiate") && m.contains(expect), "{m:?} lacks {expect}");
+    }
+}
+
+/// A freed, doubly freed or foreign handle is refused with fmi2Error, without the library
+/// reading or writing through it (the registry of live instances decides, not the memory);
+/// another instance is unaffected. The fake instance carries the magic number the library
+/// once recognised instances by: a pointer check that reads the memory would take it for an
+/// instance (and crash on its garbage fields).
+#[test]
+fn freed_and_foreign_handles_are_refused() {
+    let f = Fixture::new("handles");
+    let a = Inst::new(&f, fmi2ModelExchange);
+    let b = Inst::new(&f, fmi2ModelExchange);
+    let vr = [0u32];
+    let mut v = [-1.0];
+    // Every word the magic: wherever the field lies in the (Rust-ordered) struct.
+    let mut fake = [0x7468_6572_6d6f_666cu64; 256];
+    let before = fake;
+    let mut stack_int: i32 = 42;
+    unsafe {
+        b.init();
+        fmi2FreeInstance(a.c);
+        fmi2FreeInstance(a.c);
+        assert_eq!(fmi2GetReal(a.c, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2Error);
+        assert_eq!(fmi2Reset(a.c), fmi2Error);
+        assert_eq!(v, [-1.0], "a refused getter writes nothing");
+        for foreign in [fake.as_mut_ptr() as fmi2Component, &mut stack_int as *mut i32 as fmi2Component] {
+            assert_eq!(fmi2GetReal(foreign, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2Error);
+            assert_eq!(fmi2EnterInitializationMode(foreign), fmi2Error);
+            fmi2FreeInstance(foreign);
+        }
+        assert_eq!((fake, stack_int), (before, 42), "the foreign memory is untouched");
+        assert_eq!(fmi2GetReal(b.c, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2OK);
+        assert_eq!(v, [0.0]);
+        // An FMU state freed through one copy of its pointer is refused through another.
+        let mut fs: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(b.c, &mut fs), fmi2OK);
+        let mut stale = fs;
+        assert_eq!(fmi2FreeFMUstate(b.c, &mut fs), fmi2OK);
+        b.expect_error(fmi2SetFMUstate(b.c, stale), "fmi2SetFMUstate", "not a live FMU state");
+        b.expect_error(fmi2FreeFMUstate(b.c, &mut stale), "fmi2FreeFMUstate", "not a live FMU state");
+    }
+    // `a` is dropped (freed a third time) at the end: still refused, still harmless.
+}
+
+/// `g[1..3]` exist exactly when gravity acts: the default rod (its scene has no
+/// `loads.gravity`) has none, in the model and its description; the same rod with the gravity
+/// effect has them, and a free body at rest in any orientation then falls with the reference
+/// acceleration g that was set (uniform gravity moves every particle alike: ω̇ = 0, p̈_f = 0).
+/// The reduction does not read gravity (only the effect switch is stored), so switching the
+/// effect on in the reduced default rod gives what reducing its scene with gravity would.
+#[test]
+fn gravity_acts_where_its_parameters_exist() {
+    use thermoflex::fmi::{FmiVersion, package::model_description_of};
+    let is_g = |name: &str| name.starts_with("g[");
+    assert!(!model().variables().iter().any(|v| is_g(&v.name)));
+    let xml = model_description_of(fmi_common::default_body(), "rod", FmiVersion::V2).unwrap();
+    assert!(!xml.contains(r#"name="g["#));
+
+    let mut rb = fmi_common::default_body().clone();
+    rb.effects.gravity = true;
+    let m = thermoflex::fmi::core::Model::new(&rb).unwrap();
+    let vr = |name: &str| m.variables().iter().find(|v| v.name == name).unwrap().value_reference;
+    assert!(model_description_of(&rb, "rod", FmiVersion::V2).unwrap().contains(r#"name="g[3]""#));
+    let f = Fixture::with_body("gravity", &rb);
+    let g = [1.5, -2.0, -9.81];
+    // Rotated start (a third of a turn about (1, 1, 1)): the weight enters in body axes.
+    let theta = [0.5, 0.5, 0.5, 0.5];
+    let me = Inst::new(&f, fmi2ModelExchange);
+    let n = m.n_states();
+    let mut dx = vec![0.0; n];
+    unsafe {
+        let set = |name: &str, v: f64| assert_eq!(fmi2SetReal(me.c, &vr(name), 1, &v), fmi2OK);
+        for i in 0..3 {
+            set(&format!("g[{}]", i + 1), g[i]);
+        }
+        for i in 0..4 {
+            set(&format!("theta0[{}]", i + 1), theta[i]);
+        }
+        me.init();
+        assert_eq!(fmi2GetDerivatives(me.c, dx.as_mut_ptr(), n), fmi2OK);
+    }
+    let der = |name: &str| match m.variables().iter().find(|v| v.name == format!("der({name})")).unwrap().slot {
+        thermoflex::fmi::core::Slot::Derivative(i) => dx[i],
+        other => panic!("der({name}) is in {other:?}"),
+    };
+    for i in 0..3 {
+        let a = der(&format!("R_dot[{}]", i + 1));
+        assert!((a - g[i]).abs() < 1e-9 * 9.81, "R̈_{} = {a}, g = {}", i + 1, g[i]);
+        let w = der(&format!("omega[{}]", i + 1));
+        assert!(w.abs() < 1e-6, "ω̇_{} = {w}", i + 1);
+    }
+    // Modal accelerations against those of a vibration at the nominal amplitude, p_nom ω²
+    // (ω = nominal rate / nominal amplitude).
+    let (l, nom) = (m.layout(), m.nominals());
+    for i in 0..l.n_f {
+        let a = der(&format!("p_f_dot[{}]", i + 1));
+        let scale = nom[l.v0() + 6 + i].powi(2) / nom[7 + i];
+        assert!(a.abs() < 1e-6 * scale, "p̈_f,{} = {a} (vibration scale {scale})", i + 1);
     }
 }
 

@@ -1,11 +1,11 @@
 //! Writes a standard `.fmu` archive, FMI 2.0 or FMI 3.0: `modelDescription.xml`, the library
 //! (`binaries/linux64/thermoflex.so` for FMI 2, `binaries/x86_64-linux/thermoflex.so` for
 //! FMI 3; the one library exports both function sets), `resources/` (the reduced body file)
-//! and a short `documentation/index.html`.
+//! and `documentation/index.html` ([`super::documentation`]).
 
 use super::core::Model;
-use super::description::{escape, model_description, model_description_3};
-use super::{FmiError, FmiVersion, MODEL_IDENTIFIER, resources};
+use super::description::{model_description, model_description_3};
+use super::{FmiError, FmiVersion, MODEL_IDENTIFIER, documentation, resources};
 use crate::reduction::{ReducedBody, file};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -58,7 +58,7 @@ pub fn model_description_of(body: &ReducedBody, name: &str, version: FmiVersion)
     Ok(describe(body, &res, name, version)?.0)
 }
 
-/// Model description and documentation summary for `body` with resources `res`.
+/// Model description and documentation for `body` with resources `res`.
 fn describe(
     body: &ReducedBody,
     res: &[(String, Vec<u8>)],
@@ -80,7 +80,14 @@ fn describe(
         FmiVersion::V2 => model_description(&model, &guid, name, &summary),
         FmiVersion::V3 => model_description_3(&model, &guid, name, &summary),
     };
-    Ok((xml, summary))
+    let doc = documentation::documentation(&model, body, name, &summary, version).map_err(FmiError::Body)?;
+    Ok((xml, doc))
+}
+
+/// The `documentation/index.html` of the FMU [`package_body`] writes for `body`.
+pub fn documentation_of(body: &ReducedBody, name: &str, version: FmiVersion) -> Result<String, FmiError> {
+    let res = vec![(resources::BODY_FILE.to_string(), file::to_bytes(body))];
+    Ok(describe(body, &res, name, version)?.1)
 }
 
 fn write_fmu(
@@ -91,7 +98,7 @@ fn write_fmu(
     out: &Path,
     version: FmiVersion,
 ) -> Result<String, FmiError> {
-    let (xml, summary) = describe(body, res, name, version)?;
+    let (xml, doc) = describe(body, res, name, version)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| FmiError::Io { path, source }
@@ -102,7 +109,6 @@ fn write_fmu(
         ("modelDescription.xml".into(), xml.as_bytes()),
         (format!("binaries/{}/{MODEL_IDENTIFIER}.so", version.platform()), &lib),
     ];
-    let doc = documentation(name, &summary, version);
     files.push(("documentation/index.html".into(), doc.as_bytes()));
     for (file, bytes) in res {
         files.push((format!("resources/{file}"), bytes));
@@ -120,26 +126,55 @@ fn write_fmu(
     Ok(xml)
 }
 
-/// The cdylib to package: `libthermoflex.so` next to the running executable or in its
-/// parent (cargo puts test and example binaries in `target/<profile>/{deps,examples}`).
+/// The cdylib to package, `libthermoflex.so`, found relative to the running executable (see
+/// [`library_candidates`]); `None` when there is none ([`library_not_found`] says where it
+/// looked).
 pub fn find_library() -> Option<PathBuf> {
     let exe = std::env::current_exe().ok()?;
-    let file = format!("lib{MODEL_IDENTIFIER}.so");
-    exe.ancestors().skip(1).take(3).map(|d| d.join(&file)).find(|p| p.is_file())
+    newest(library_candidates(&exe))
 }
 
-fn documentation(name: &str, summary: &str, version: FmiVersion) -> String {
+/// Where cargo leaves `libthermoflex.so` relative to an executable `exe` in
+/// `target/<profile>/`: next to it when the library was asked for (`cargo build`), else only
+/// in `deps/` (`cargo run -- …` builds the binary, and the cdylib with it, but puts the
+/// library only there); for test and example binaries (in `target/<profile>/deps` and
+/// `…/examples`) the same two places one folder up. In search order.
+pub fn library_candidates(exe: &Path) -> Vec<PathBuf> {
+    let file = format!("lib{MODEL_IDENTIFIER}.so");
+    let mut out: Vec<PathBuf> = Vec::new();
+    for dir in exe.ancestors().skip(1).take(2) {
+        for p in [dir.join(&file), dir.join("deps").join(&file)] {
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// The most recently modified of the existing `paths`, the first on a tie: a library left
+/// next to the executable by an earlier `cargo build` is older than the one a later
+/// `cargo run` rebuilt in `deps/`, and packaging it would ship stale code.
+fn newest(paths: Vec<PathBuf>) -> Option<PathBuf> {
+    let mut best: Option<(std::time::SystemTime, PathBuf)> = None;
+    for p in paths {
+        let Ok(modified) = std::fs::metadata(&p).and_then(|m| m.modified()) else { continue };
+        if best.as_ref().is_none_or(|(t, _)| modified > *t) {
+            best = Some((modified, p));
+        }
+    }
+    best.map(|(_, p)| p)
+}
+
+/// Why [`find_library`] found nothing, and what to do: the places searched, how to build the
+/// library, and `alternative` (the caller's way around, e.g. an option naming the library).
+pub fn library_not_found(alternative: &str) -> String {
+    let searched = match std::env::current_exe() {
+        Ok(exe) => library_candidates(&exe).iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+        Err(e) => format!("(the executable's path is unknown: {e})"),
+    };
     format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{n}</title></head><body>\n<h1>{n}</h1>\n<p>{s}.</p>\n\
-<p>A thermoflex FMU (FMI {v}, Model Exchange and Co-Simulation): a free body in the floating frame of reference. \
-States: frame position <code>R</code>, Euler parameters <code>theta</code>, structural coordinates <code>p_f</code>, their velocities, and the thermal states <code>z</code>. \
-Inputs: force and moment (global axes) at each marker; per thermal patch its prescribed temperature, heat flux or ambient temperature (absolute K, W/m2). \
-Outputs: position, velocity, rotation matrix and angular velocity of each marker, the mid-span deflection, the elongation, the maximum and mean temperature; \
-no output depends on a force or moment input (no direct feedthrough); through thermal expansion they depend on the prescribed patch temperatures. Parameters: initial state (<code>R0</code>, <code>theta0</code>, …), gravity <code>g</code>, \
-and the Co-Simulation internal step <code>solver.step</code> (2-stage L-stable SDIRK, the last internal step shortened to land on the communication point).</p>\n\
-</body></html>\n",
-        n = escape(name),
-        s = escape(summary),
-        v = version.number()
+        "lib{MODEL_IDENTIFIER}.so (the FMU's library) was not found; looked for {searched}. Build it with \
+         `cargo build --release` (`cargo build` for a debug executable), or {alternative}"
     )
 }
