@@ -229,8 +229,13 @@ fn stiff_structural_coordinates_need_and_get_the_structural_tangent() {
         let st = s.step().unwrap();
         assert!(st.iterations <= 8, "{st:?}");
     }
-    let mass_only =
-        SolverOptions { tangent: Some(Tangent::Mass), fallback_to_finite_difference: false, ..Default::default() };
+    // (Without the fallback and without split steps, which would otherwise rescue it.)
+    let mass_only = SolverOptions {
+        tangent: Some(Tangent::Mass),
+        fallback_to_finite_difference: false,
+        max_halvings: 0,
+        ..Default::default()
+    };
     let mut s = GeneralizedAlpha::new(&m, 1e-4, 0.8, mass_only).unwrap();
     let failed = (0..200).any(|_| s.step().is_err());
     assert!(failed, "expected the iteration without K_t to fail at ω h = 25");

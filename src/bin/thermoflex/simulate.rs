@@ -183,10 +183,14 @@ fn run_model(args: &Args, mut scene: SystemScene, reduced: Vec<ReducedBody>, for
     let mut contours = TemperatureContours::new(&out, plane);
     let mut pictures: (Option<&mut VtkSeries>, Option<&mut TemperatureContours>) =
         (scene.output.vtk.then_some(&mut vtk), scene.output.plots.then_some(&mut contours));
-    let mut progress = Progress(common::progress_bar(model.settings.n_steps() as u64, "simulate"), 0);
+    let mut progress = Progress {
+        bar: common::progress_bar(model.settings.n_steps() as u64, "simulate"),
+        tenths: 0,
+        last_line: std::time::Instant::now(),
+    };
     common::catch_interrupt();
     let report = simulate(&model, &mut (&mut files, (&mut pictures, &mut progress)));
-    progress.0.finish_and_clear();
+    progress.bar.finish_and_clear();
     let per_step = 1e6 * report.wall_s / report.steps.max(1) as f64;
     println!(
         "thermoflex simulate: {} — {} steps of {} s to t = {:.4} s, wall {:.2} s ({per_step:.1} µs per step), Newton {} \
@@ -215,20 +219,34 @@ fn output_folder(args: &Args, name: &str) -> Result<PathBuf, String> {
     Ok(out)
 }
 
-/// A progress bar over the steps.
-/// A progress bar over the steps on a terminal; elsewhere (a log, CI) a line every tenth of
-/// the run, so that a long run is never silent.
-struct Progress(indicatif::ProgressBar, usize);
+/// A progress bar over the steps on a terminal; elsewhere (a log, CI) a line at each tenth of
+/// a run of 10 000 steps or more, and at least every 30 s of wall time whatever the step
+/// count (a few slow steps of a big model), so that a long run is never silent.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    /// The last tenth reported.
+    tenths: usize,
+    /// When the last line was written.
+    last_line: std::time::Instant,
+}
+
+const PROGRESS_LINE_EVERY_S: f64 = 30.0;
 
 impl Observer for Progress {
     fn on_step(&mut self, m: &Model, s: &GeneralizedAlpha, step: usize) -> Result<Flow, String> {
         if step % 64 == 0 {
-            self.0.set_position(step as u64);
+            self.bar.set_position(step as u64);
         }
         let n = m.settings.n_steps();
-        if self.0.is_hidden() && n >= 10_000 && step > 0 && step % (n / 10) == 0 {
-            self.1 += 10;
-            eprintln!("simulate {}: {}% (t = {:.4} s of {} s)", m.name, self.1, s.time(), m.settings.end_time);
+        if self.bar.is_hidden() && step > 0 {
+            let tenth = if n >= 10_000 { step * 10 / n } else { 0 };
+            let due = self.last_line.elapsed().as_secs_f64() >= PROGRESS_LINE_EVERY_S;
+            if tenth > self.tenths || due {
+                self.tenths = self.tenths.max(tenth);
+                self.last_line = std::time::Instant::now();
+                let pct = 100.0 * step as f64 / n.max(1) as f64;
+                eprintln!("simulate {}: {pct:.0}% (t = {:.4} s of {} s)", m.name, s.time(), m.settings.end_time);
+            }
         }
         if let Some(signal) = common::interruption() {
             return Err(format!("interrupted by {signal} at t = {:.6} s", s.time()));
