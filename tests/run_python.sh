@@ -15,7 +15,7 @@ if [ ! -x "$venv/bin/python" ]; then
         python3 -m venv "$venv"
     fi
 fi
-if ! "$venv/bin/python" -c "import fmpy, pytest, distributed, matplotlib" 2>/dev/null; then
+if ! "$venv/bin/python" -c "import fmpy, pytest, distributed, matplotlib, wheel" 2>/dev/null; then
     "$venv/bin/pip" install -q -r "$repo/tests/python/requirements.txt"
 fi
 "$venv/bin/pip" install -q --no-deps --no-build-isolation -e "$repo/sweep"
