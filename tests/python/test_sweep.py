@@ -117,7 +117,11 @@ def test_a_killed_worker_has_its_case_rerun_once(tmp_path, cluster):
     assert len({r["case"] for r in records}) == 8
     table = (out / "results.csv").read_text().splitlines()[1:]
     assert len(table) == 8 and len({row.split(",")[0] for row in table}) == 8, "no case twice in the table"
-    assert sorted(p.name for p in (out / "cases").iterdir()) == sorted(r["case"] for r in records)
+    # One folder per case; the killed attempt may leave its hidden attempt folder (removed by
+    # the next sweep into this folder), never a second result.
+    folders = [p.name for p in (out / "cases").iterdir()]
+    assert sorted(f for f in folders if not f.startswith(".")) == sorted(r["case"] for r in records)
+    assert all(f.split(".")[1] in {r["case"] for r in records} for f in folders if f.startswith("."))
     cluster.wait_for_workers(2, timeout=60)
 
 
