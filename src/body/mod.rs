@@ -45,6 +45,22 @@ pub struct Config<'a> {
     pub p_f_dot: &'a [f64],
 }
 
+impl<'a> Config<'a> {
+    /// The body undeformed and at rest at the global origin, axes aligned (R = 0, θ = identity,
+    /// p_f = ṗ_f = 0, no velocity), with thermal coordinates `p_t`; `zeros` holds n_f zeros.
+    pub fn undeformed_at_rest(zeros: &'a [f64], p_t: &'a [f64]) -> Config<'a> {
+        Config {
+            r: Vector3::zeros(),
+            rot: UnitQuaternion::identity(),
+            p_f: zeros,
+            p_t,
+            r_dot: Vector3::zeros(),
+            omega: Vector3::zeros(),
+            p_f_dot: zeros,
+        }
+    }
+}
+
 /// Kinematics of a body-fixed marker (a structural interface master node, or a point of a
 /// rigid body), with the Jacobians joints and loads need.
 #[derive(Clone, Debug)]

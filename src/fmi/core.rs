@@ -23,7 +23,7 @@ use super::arrays::Arrays;
 use crate::body::{Body, Config, FreeBody, FreeInputs, ThermalInputs};
 use crate::reduction::{PatchKind, ReducedBody};
 use crate::solver::sdirk::{Ode, Sdirk2};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 /// Causality of a variable (FMI vocabulary, kept free of FMI types).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -770,15 +770,7 @@ fn state_nominals(free: &FreeBody, rb: &ReducedBody) -> Result<Vec<f64>, String>
     if l.n_f > 0 {
         let zeros = vec![0.0; l.n_f];
         let p_t = vec![0.0; body.n_t()];
-        let c = Config {
-            r: Vector3::zeros(),
-            rot: UnitQuaternion::identity(),
-            p_f: &zeros,
-            p_t: &p_t,
-            r_dot: Vector3::zeros(),
-            omega: Vector3::zeros(),
-            p_f_dot: &zeros,
-        };
+        let c = Config::undeformed_at_rest(&zeros, &p_t);
         let m = body.mass_matrix(&c);
         let h0 = body.forces(&c, &Vector3::zeros());
         let mass = body.mass();

@@ -9,7 +9,7 @@ use super::core::{Causality, Model, Variable};
 use super::description::{array_description, display_unit, escape};
 use crate::body::{Body, Config};
 use crate::reduction::ReducedBody;
-use nalgebra::{Complex, DMatrix, UnitQuaternion, Vector3};
+use nalgebra::{Complex, DMatrix};
 use std::fmt::Write;
 
 /// RK4's stability limit on the imaginary axis: |λ h| ≤ 2√2 for an undamped oscillation.
@@ -45,15 +45,7 @@ impl Spectrum {
         if n_f > 0 {
             let zeros = vec![0.0; n_f];
             let p_t = vec![0.0; rb.n_t];
-            let c = Config {
-                r: Vector3::zeros(),
-                rot: UnitQuaternion::identity(),
-                p_f: &zeros,
-                p_t: &p_t,
-                r_dot: Vector3::zeros(),
-                omega: Vector3::zeros(),
-                p_f_dot: &zeros,
-            };
+            let c = Config::undeformed_at_rest(&zeros, &p_t);
             let m = model.free_body().body().mass_matrix(&c);
             let (m_rr, m_rf) = (m.view((0, 0), (6, 6)), m.view((0, 6), (6, n_f)));
             let coupling = m_rr.into_owned().cholesky().ok_or("the rigid-body mass matrix is not positive definite")?;

@@ -71,15 +71,7 @@ pub fn slider_crank(
     }
     // Rod length from the undeformed markers.
     let zeros = vec![0.0; rod.n_f()];
-    let c0 = Config {
-        r: Vector3::zeros(),
-        rot: UnitQuaternion::identity(),
-        p_f: &zeros,
-        p_t: &[],
-        r_dot: Vector3::zeros(),
-        omega: Vector3::zeros(),
-        p_f_dot: &zeros,
-    };
+    let c0 = Config::undeformed_at_rest(&zeros, &[]);
     let (m0, m1) = (rod.marker(0, &c0), rod.marker(1, &c0));
     let l = (m1.position - m0.position).norm();
     let disc = l * l - e * e - r * r; // x_s² at φ = 0

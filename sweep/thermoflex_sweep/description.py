@@ -164,8 +164,7 @@ def load(path: str | pathlib.Path) -> Sweep:
         fail("parameters", "a scene key is swept twice")
     if combine == "zip" and len({len(p.values) for p in parameters}) != 1:
         fail("parameters", "`combine = \"zip\"` needs the same number of values for every parameter")
-    count = math.prod(len(p.values) for p in parameters) if combine == "product" else len(parameters[0].values or [0])
-    if combine == "product" and count > 100_000:
+    if combine == "product" and (count := math.prod(len(p.values) for p in parameters)) > 100_000:
         fail("parameters", f"the full-factorial design has {count} cases, more than 100000")
 
     o = doc.get("outputs", {})
